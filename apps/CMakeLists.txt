@@ -1,0 +1,1 @@
+# apps are added as they land

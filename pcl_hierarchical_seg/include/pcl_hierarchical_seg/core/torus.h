@@ -1,0 +1,41 @@
+#pragma once
+/// \file torus.h
+/// \brief The torus primitive (paper section 4.4, with the residual and sign errata fixed).
+
+#include <pcl_hierarchical_seg/core/fit_status.h>
+#include <pcl_hierarchical_seg/core/point_subset.h>
+
+#include <Eigen/Core>
+
+namespace hps {
+
+/// The torus swept by a circle of radius minor_radius whose centre runs along the circle of
+/// radius major_radius around axis_dir through center (the circular axis).
+struct Torus
+{
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_dir = Eigen::Vector3d::UnitZ(); ///< unit
+  double major_radius = 2.0;                           ///< radius of the circular axis
+  double minor_radius = 1.0;                           ///< radius of the generating circle
+
+  double
+  distance(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d
+  project(const Eigen::Vector3d& p) const;
+  /// Unit normal at the projection of p, pointing away from the circular axis.
+  Eigen::Vector3d
+  normalAt(const Eigen::Vector3d& p) const;
+};
+
+/// Torus fit from normals and signed principal curvatures (paper section 4.4): the minor
+/// radius is the reciprocal of the principal curvature that varies least; moving every point
+/// by that signed radius against its normal lands on the circular axis, whose best plane
+/// gives the axis and whose best circle gives the centre and the major radius. Curvatures are
+/// positive where the surface bends away from the normal, so the offset is p - n / kappa
+/// (PAPER_NOTES: sections 2.1 and 4.4 disagree in sign; this convention makes 4.4 right).
+/// Fails (MissingNormals / MissingCurvatures) without those arrays, and (Degenerate) when
+/// the chosen curvature is ~0 or the offset points do not span a circle.
+FitStatus
+fitTorus(const PointSubset& points, Torus& torus);
+
+} // namespace hps

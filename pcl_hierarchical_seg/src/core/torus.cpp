@@ -1,0 +1,174 @@
+#include <pcl_hierarchical_seg/core/linear_algebra.h>
+#include <pcl_hierarchical_seg/core/torus.h>
+
+#include <cmath>
+#include <limits>
+
+namespace hps {
+
+namespace {
+/// The nearest point of the circular axis to p, and p's distance to it. The meridian
+/// half-plane through p meets the circular axis at +R and, reflected, at -R; the second
+/// matters only for spindle tori (R < r), but costs nothing.
+struct NearestOnAxis
+{
+  Eigen::Vector3d point;
+  double dist;
+};
+
+NearestOnAxis
+nearestOnCircularAxis(const Torus& t, const Eigen::Vector3d& p)
+{
+  const Eigen::Vector3d v = p - t.center;
+  const double h = v.dot(t.axis_dir);
+  const Eigen::Vector3d r = v - h * t.axis_dir;
+  const double rho = r.norm();
+  const Eigen::Vector3d radial = rho > 0 ? Eigen::Vector3d(r / rho) : anyPerpendicular(t.axis_dir);
+  const double near = std::hypot(rho - t.major_radius, h);
+  const double far = std::hypot(rho + t.major_radius, h);
+  if (std::abs(near - t.minor_radius) <= std::abs(far - t.minor_radius))
+    return { t.center + t.major_radius * radial, near };
+  return { t.center - t.major_radius * radial, far };
+}
+
+/// Torus through the points given the signed minor radius r_d (= 1 / kappa): each point
+/// moved by -r_d along its normal lands on the circular axis (paper section 4.4).
+FitStatus
+fitTorusWithOffset(const PointSubset& points, double offset, Torus& torus)
+{
+  double sw = 0;
+  Eigen::Vector3d sq = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const double w = points.weight(i);
+    sw += w;
+    sq += w * (points.position(i) - offset * points.normal(i));
+  }
+  const Eigen::Vector3d bary = sq / sw;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const Eigen::Vector3d q = points.position(i) - offset * points.normal(i) - bary;
+    cov.noalias() += points.weight(i) * q * q.transpose();
+  }
+  const SymmetricEigen3 eig = symmetricEigen3(cov);
+  // The offset points must spread along a circle: a point (a sphere patch) or a segment (a
+  // cylinder, or too short an arc) does not fix the plane of the circular axis.
+  if (!(eig.values(2) > 0) || !(eig.values(1) > 1e-10 * eig.values(2)))
+    return FitStatus::Degenerate;
+  const Eigen::Vector3d axis = eig.vectors.col(0);
+  const Eigen::Vector3d dx = eig.vectors.col(1), dy = eig.vectors.col(2);
+  CircleFit2 circle;
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const Eigen::Vector3d q = points.position(i) - offset * points.normal(i) - bary;
+    circle.add(Eigen::Vector2d(q.dot(dx), q.dot(dy)), points.weight(i));
+  }
+  Eigen::Vector2d c2;
+  double major = 0;
+  if (!circle.solve(c2, major))
+    return FitStatus::Degenerate;
+  // The paper maps the circle centre back without the plane's offset along the axis; the
+  // centre must lie in the plane of the circular axis, through the barycentre.
+  torus.center = bary + c2.x() * dx + c2.y() * dy;
+  torus.axis_dir = axis;
+  torus.major_radius = major;
+  torus.minor_radius = std::abs(offset);
+  return torus.center.allFinite() ? FitStatus::Ok : FitStatus::Degenerate;
+}
+
+double
+torusResidual(const Torus& t, const PointSubset& points)
+{
+  double sum = 0;
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const double d = t.distance(points.position(i));
+    sum += points.weight(i) * d * d;
+  }
+  return sum;
+}
+} // namespace
+
+double
+Torus::distance(const Eigen::Vector3d& p) const
+{
+  return std::abs(nearestOnCircularAxis(*this, p).dist - minor_radius);
+}
+
+Eigen::Vector3d
+Torus::project(const Eigen::Vector3d& p) const
+{
+  const NearestOnAxis a = nearestOnCircularAxis(*this, p);
+  return a.point + minor_radius * normalAt(p);
+}
+
+Eigen::Vector3d
+Torus::normalAt(const Eigen::Vector3d& p) const
+{
+  const NearestOnAxis a = nearestOnCircularAxis(*this, p);
+  const Eigen::Vector3d v = p - a.point;
+  const double len = v.norm();
+  if (len > 0)
+    return v / len;
+  // On the circular axis itself: any direction in the meridian plane will do.
+  return axis_dir;
+}
+
+FitStatus
+fitTorus(const PointSubset& points, Torus& torus)
+{
+  constexpr double kMaxRadiusOverExtent = 100.0;
+  if (!points.hasNormals())
+    return FitStatus::MissingNormals;
+  if (!points.hasCurvatures())
+    return FitStatus::MissingCurvatures;
+  if (points.size < 7)
+    return FitStatus::TooFewPoints;
+  // Weighted mean and variance of each principal curvature.
+  double sw = 0, spp = 0;
+  Eigen::Vector2d sk = Eigen::Vector2d::Zero(), skk = Eigen::Vector2d::Zero();
+  Eigen::Vector3d sp = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const double w = points.weight(i);
+    const Eigen::Vector2d& k = points.curvature(i);
+    sw += w;
+    sk += w * k;
+    skk += w * k.cwiseProduct(k);
+    sp += w * points.position(i);
+    spp += w * points.position(i).squaredNorm();
+  }
+  if (!(sw > 0))
+    return FitStatus::Degenerate;
+  const Eigen::Vector2d mean = sk / sw;
+  // RMS distance of the points from their centroid: the patch's size.
+  const double extent = std::sqrt(std::max(0.0, spp / sw - (sp / sw).squaredNorm()));
+  // The paper ranks the two curvatures by Var(k) := N var(k) / |mean(k)| (PAPER_NOTES: a
+  // variance scaled by the mean). With estimated curvatures the ranking can pick the wrong
+  // one on a narrow band, where both are nearly constant, so both candidates are fitted
+  // when both are usable and the lower geometric residual wins; the paper's choice is tried
+  // first and wins ties.
+  Eigen::Vector2d relative_spread;
+  for (int j = 0; j < 2; ++j) {
+    const double var = std::max(0.0, skk(j) / sw - mean(j) * mean(j));
+    relative_spread(j) = std::abs(mean(j)) > 0 ? var / std::abs(mean(j))
+                                               : std::numeric_limits<double>::infinity();
+  }
+  const int first = relative_spread(0) <= relative_spread(1) ? 0 : 1;
+  FitStatus status = FitStatus::Degenerate;
+  double best = std::numeric_limits<double>::infinity();
+  for (int j : { first, 1 - first }) {
+    // A curvature of ~0 is no generating circle. "~0" is judged against the size of the
+    // patch: a generating circle a hundred times larger than the patch is a flat direction.
+    if (!std::isfinite(relative_spread(j)) || !(std::abs(mean(j)) * kMaxRadiusOverExtent > 1.0 / extent))
+      continue;
+    Torus candidate;
+    if (fitTorusWithOffset(points, 1.0 / mean(j), candidate) != FitStatus::Ok)
+      continue;
+    const double residual = torusResidual(candidate, points);
+    if (residual < best) {
+      best = residual;
+      torus = candidate;
+      status = FitStatus::Ok;
+    }
+  }
+  return status;
+}
+
+} // namespace hps

@@ -1,0 +1,1 @@
+// Keeps hps_generator a valid library while src/generator/ is empty.
