@@ -112,7 +112,8 @@ fitCone(const PointSubset& points, Cone& cone)
   if (!(lines.values(0) > 1e-9 * lines.values(2)))
     return FitStatus::Degenerate; // parallel rulings: a cylinder, the apex is at infinity
   const Eigen::Vector3d apex =
-      centroid + lines.vectors * ((lines.vectors.transpose() * rhs).cwiseQuotient(lines.values));
+      centroid +
+      lines.vectors * ((lines.vectors.transpose() * rhs).cwiseQuotient(lines.values));
 
   // The axis points from the apex into the cone: the points lie at h > 0.
   if (axis.dot(centroid - apex) < 0)

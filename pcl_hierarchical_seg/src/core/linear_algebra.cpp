@@ -68,7 +68,8 @@ CircleFit2::solve(Eigen::Vector2d& center, double& radius) const
   const SymmetricEigen3 eig = symmetricEigen3(n);
   if (!(eig.values(0) > 1e-13 * eig.values(2)))
     return false; // collinear points: no circle
-  const Eigen::Vector3d u = eig.vectors * ((eig.vectors.transpose() * b).cwiseQuotient(eig.values));
+  const Eigen::Vector3d u =
+      eig.vectors * ((eig.vectors.transpose() * b).cwiseQuotient(eig.values));
   const double r2 = u(2) + u.head<2>().squaredNorm();
   if (!(r2 > 0) || !std::isfinite(r2))
     return false;

@@ -23,7 +23,8 @@ nearestOnCircularAxis(const Torus& t, const Eigen::Vector3d& p)
   const double h = v.dot(t.axis_dir);
   const Eigen::Vector3d r = v - h * t.axis_dir;
   const double rho = r.norm();
-  const Eigen::Vector3d radial = rho > 0 ? Eigen::Vector3d(r / rho) : anyPerpendicular(t.axis_dir);
+  const Eigen::Vector3d radial =
+      rho > 0 ? Eigen::Vector3d(r / rho) : anyPerpendicular(t.axis_dir);
   const double near = std::hypot(rho - t.major_radius, h);
   const double far = std::hypot(rho + t.major_radius, h);
   if (std::abs(near - t.minor_radius) <= std::abs(far - t.minor_radius))
@@ -34,7 +35,7 @@ nearestOnCircularAxis(const Torus& t, const Eigen::Vector3d& p)
 /// Torus through the points given the signed minor radius r_d (= 1 / kappa): each point
 /// moved by -r_d along its normal lands on the circular axis (paper section 4.4).
 FitStatus
-fitTorusWithOffset(const PointSubset& points, double offset, Torus& torus)
+fitTorusWithOffset(const PointSubset& points, double offset, double extent, Torus& torus)
 {
   double sw = 0;
   Eigen::Vector3d sq = Eigen::Vector3d::Zero();
@@ -52,7 +53,9 @@ fitTorusWithOffset(const PointSubset& points, double offset, Torus& torus)
   const SymmetricEigen3 eig = symmetricEigen3(cov);
   // The offset points must spread along a circle: a point (a sphere patch) or a segment (a
   // cylinder, or too short an arc) does not fix the plane of the circular axis.
-  if (!(eig.values(2) > 0) || !(eig.values(1) > 1e-10 * eig.values(2)))
+  constexpr double kMinRelativeSpread = 1e-6;
+  const double min_spread2 = kMinRelativeSpread * kMinRelativeSpread * extent * extent * sw;
+  if (!(eig.values(2) > min_spread2) || !(eig.values(1) > 1e-10 * eig.values(2)))
     return FitStatus::Degenerate;
   const Eigen::Vector3d axis = eig.vectors.col(0);
   const Eigen::Vector3d dx = eig.vectors.col(1), dy = eig.vectors.col(2);
@@ -156,10 +159,11 @@ fitTorus(const PointSubset& points, Torus& torus)
   for (int j : { first, 1 - first }) {
     // A curvature of ~0 is no generating circle. "~0" is judged against the size of the
     // patch: a generating circle a hundred times larger than the patch is a flat direction.
-    if (!std::isfinite(relative_spread(j)) || !(std::abs(mean(j)) * kMaxRadiusOverExtent > 1.0 / extent))
+    if (!std::isfinite(relative_spread(j)) ||
+        !(std::abs(mean(j)) * kMaxRadiusOverExtent > 1.0 / extent))
       continue;
     Torus candidate;
-    if (fitTorusWithOffset(points, 1.0 / mean(j), candidate) != FitStatus::Ok)
+    if (fitTorusWithOffset(points, 1.0 / mean(j), extent, candidate) != FitStatus::Ok)
       continue;
     const double residual = torusResidual(candidate, points);
     if (residual < best) {
