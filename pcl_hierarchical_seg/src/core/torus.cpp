@@ -68,6 +68,11 @@ fitTorusWithOffset(const PointSubset& points, double offset, double extent, Toru
   double major = 0;
   if (!circle.solve(c2, major))
     return FitStatus::Degenerate;
+  // Only ring tori (R > r). A spindle torus (R < r) is a sphere doubled into two nested
+  // surfaces, and on a noisy sphere patch it wins by letting each point pick the nearer one:
+  // fitting noise, not shape. CAD fillets and rings are ring tori.
+  if (!(major > std::abs(offset)))
+    return FitStatus::Degenerate;
   // The paper maps the circle centre back without the plane's offset along the axis; the
   // centre must lie in the plane of the circular axis, through the barycentre.
   torus.center = bary + c2.x() * dx + c2.y() * dy;

@@ -34,7 +34,8 @@ struct Torus
 /// positive where the surface bends away from the normal, so the offset is p - n / kappa
 /// (PAPER_NOTES: sections 2.1 and 4.4 disagree in sign; this convention makes 4.4 right).
 /// Fails (MissingNormals / MissingCurvatures) without those arrays, and (Degenerate) when
-/// the chosen curvature is ~0 or the offset points do not span a circle.
+/// the chosen curvature is ~0, the offset points do not span a circle, or the result would
+/// be a spindle torus (major <= minor radius: a doubled sphere that fits noise).
 FitStatus
 fitTorus(const PointSubset& points, Torus& torus);
 
