@@ -1,6 +1,7 @@
 #include <pcl_hierarchical_seg/core/linear_algebra.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include <cmath>
 

@@ -72,6 +72,12 @@ minimumPoints(PrimitiveType type)
   return 7;
 }
 
+int
+parameterCount(PrimitiveType type)
+{
+  return 3 + static_cast<int>(type); // the enum is ordered by parameter count
+}
+
 double
 distance(const Primitive& primitive, const Eigen::Vector3d& p)
 {

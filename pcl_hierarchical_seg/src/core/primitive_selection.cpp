@@ -28,12 +28,6 @@ lowestResidual(const PrimitiveFits& fits)
 }
 
 int
-parameterCount(PrimitiveType type)
-{
-  return 3 + static_cast<int>(type); // the enum is ordered by parameter count
-}
-
-int
 selectPrimitive(const PrimitiveFits& fits, double weight_sum, std::size_t count,
                 const PrimitiveSelectionOptions& options)
 {

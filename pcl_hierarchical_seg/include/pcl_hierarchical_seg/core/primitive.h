@@ -56,6 +56,10 @@ typeOf(const Primitive& primitive);
 std::size_t
 minimumPoints(PrimitiveType type);
 
+/// Degrees of freedom of a type: 3 plane, 4 sphere, 5 cylinder, 6 cone, 7 torus.
+int
+parameterCount(PrimitiveType type);
+
 /// Euclidean distance from p to the primitive's surface.
 double
 distance(const Primitive& primitive, const Eigen::Vector3d& p);

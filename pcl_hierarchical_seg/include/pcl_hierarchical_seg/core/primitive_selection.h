@@ -45,10 +45,6 @@ struct PrimitiveSelectionOptions
   double penalty_per_parameter = 1.0;
 };
 
-/// Degrees of freedom of a type: 3 plane, 4 sphere, 5 cylinder, 6 cone, 7 torus.
-int
-parameterCount(PrimitiveType type);
-
 /// The simplest type that explains the subset (see the file comment); -1 when every fit
 /// failed. `weight_sum` is sum w over the subset, `count` its number of points.
 int
