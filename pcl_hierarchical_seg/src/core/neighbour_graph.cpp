@@ -367,6 +367,18 @@ validateKnnTable(const KnnTable& table)
   }
 }
 
+void
+requireTableOf(const KnnTable& table, const std::vector<Eigen::Vector3d>& positions,
+               const char* caller)
+{
+  if (table.point_count != positions.size() ||
+      table.neighbours.size() != table.k * table.point_count)
+    throw std::invalid_argument(where(caller) + "the k-NN table has " +
+                                std::to_string(table.point_count) + " rows for " +
+                                std::to_string(positions.size()) + " points");
+  requireFinite(caller, positions);
+}
+
 // ---------------------------------------------------------------------------------------
 // The symmetric graph
 

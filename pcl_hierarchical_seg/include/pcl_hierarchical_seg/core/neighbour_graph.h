@@ -115,6 +115,13 @@ finishKnnRow(PointIndex self, std::vector<KnnCandidate>& candidates, std::size_t
 void
 validateKnnTable(const KnnTable& table);
 
+/// The input check every per-point stage shares: throws std::invalid_argument, prefixed with
+/// `caller`, when `table` was not computed for `positions` (a different point count) or a
+/// position is not finite.
+void
+requireTableOf(const KnnTable& table, const std::vector<Eigen::Vector3d>& positions,
+               const char* caller);
+
 /// A symmetric graph over N points in compressed sparse row form: the neighbours of point i are
 /// targets[offsets[i] .. offsets[i + 1]), sorted ascending, without duplicates or self loops.
 /// Each undirected edge {i, j} is stored as the two arcs i -> j and j -> i.

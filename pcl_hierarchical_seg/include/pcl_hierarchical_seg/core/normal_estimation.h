@@ -1,0 +1,63 @@
+#pragma once
+/// \file normal_estimation.h
+/// \brief Unoriented normals by weighted PCA over the k nearest neighbours (paper section 2.1),
+/// and the local plane residual that measures the noise of the cloud.
+
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <vector>
+
+namespace hps {
+
+/// The weights theta(t) of the covariance (paper section 2.1, after [DS05]).
+enum class NormalWeighting
+{
+  /// theta = 1: plain PCA, the same as PCL's computePointNormal on the same neighbourhood.
+  Uniform,
+  /// theta(t) = exp(-t^2 / h^2), h = the distance to the point's farthest (k-th) neighbour.
+  GaussianPerPoint,
+  /// theta(t) = exp(-t^2 / h^2), h = the mean over the cloud of the per-point h.
+  GaussianGlobal,
+};
+
+struct NormalEstimationParams
+{
+  /// Neighbours per point, the point itself not counted: the neighbourhood is the point and the
+  /// first k columns of the table (paper: 20 for clean data, up to 40 for noisy data).
+  std::size_t k = 20;
+  NormalWeighting weighting = NormalWeighting::GaussianPerPoint;
+  /// OpenMP threads; <= 0 means omp_get_max_threads(). The result does not depend on it.
+  int threads = 0;
+};
+
+struct NormalEstimate
+{
+  /// N unit normals, unoriented (their sign is arbitrary; see normal_orientation.h).
+  std::vector<Eigen::Vector3d> normals;
+  /// N weighted RMS distances (length units) of the neighbourhood to its least-squares plane,
+  /// sqrt(lambda_min / sum of weights): about the noise sigma on a noisy plane, plus a
+  /// curvature term (~ kappa h^2 / 8) on a curved surface.
+  std::vector<double> plane_residuals;
+  /// Points whose neighbourhood spans no plane (all neighbours coincident or collinear): their
+  /// normal is any unit vector perpendicular to the line (deterministic) and their residual 0.
+  std::size_t degenerate = 0;
+};
+
+/// Weighted PCA normal of every point: the eigenvector with the smallest eigenvalue of
+/// C = sum_j theta(|p_j - p|) (p_j - c)(p_j - c)^T over the point and its k neighbours, with
+/// c the theta-weighted centroid. The paper centres C at p itself; the centroid gives the
+/// least-squares plane, whose residual is the noise measure, and the same normal on a
+/// symmetric neighbourhood.
+/// \param positions N finite points (length units), near the origin for precision.
+/// \param table the k-NN table of `positions` (KnnTable::columnsFor(params.k) columns are
+/// read). \param params neighbourhood size, weighting and threads. \throws
+/// std::invalid_argument when the table does not match the positions, a position is not
+///         finite, or the table has too few columns.
+NormalEstimate
+estimateNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& table,
+                const NormalEstimationParams& params = NormalEstimationParams());
+
+} // namespace hps

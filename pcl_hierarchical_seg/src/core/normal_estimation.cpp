@@ -1,0 +1,90 @@
+#include <pcl_hierarchical_seg/core/linear_algebra.h>
+#include <pcl_hierarchical_seg/core/normal_estimation.h>
+
+#include <cmath>
+#include <omp.h>
+
+namespace hps {
+
+namespace {
+
+/// The Gaussian scale h^2 of point i (its farthest neighbour), 0 for a coincident
+/// neighbourhood.
+double
+farthestSq(const KnnTable& table, std::size_t i, std::size_t k)
+{
+  return k == 0 ? 0.0 : static_cast<double>(table.sqDistanceRow(i)[k - 1]);
+}
+
+/// theta(t) = exp(-t^2 / h^2); uniform when h = 0 (all neighbours on the point).
+double
+gaussian(double t2, double h2)
+{
+  return h2 > 0 ? std::exp(-t2 / h2) : 1.0;
+}
+
+} // namespace
+
+NormalEstimate
+estimateNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& table,
+                const NormalEstimationParams& params)
+{
+  requireTableOf(table, positions, "estimateNormals");
+  const std::size_t n = positions.size();
+  const std::size_t k = n > 1 ? table.columnsFor(params.k) : 0;
+
+  double global_h2 = 0;
+  if (params.weighting == NormalWeighting::GaussianGlobal && k > 0) {
+    double sum_h = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      sum_h += std::sqrt(farthestSq(table, i, k));
+    global_h2 = (sum_h / static_cast<double>(n)) * (sum_h / static_cast<double>(n));
+  }
+
+  NormalEstimate out;
+  out.normals.resize(n);
+  out.plane_residuals.resize(n);
+  std::size_t degenerate = 0;
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(+ : degenerate)                          \
+    num_threads(params.threads > 0 ? params.threads : omp_get_max_threads())
+  for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    const Eigen::Vector3d& p = positions[i];
+    const PointIndex* row = table.row(i);
+    const float* d2 = table.sqDistanceRow(i);
+    const double h2 = params.weighting == NormalWeighting::GaussianPerPoint
+                          ? farthestSq(table, i, k)
+                      : params.weighting == NormalWeighting::GaussianGlobal ? global_h2
+                                                                            : 0.0;
+    // Two passes, relative to p (no cancellation): the weighted centroid, then the covariance.
+    double sw = 1.0; // the point itself, at t = 0
+    Eigen::Vector3d sq = Eigen::Vector3d::Zero();
+    for (std::size_t c = 0; c < k; ++c) {
+      const double w = gaussian(d2[c], h2);
+      sw += w;
+      sq += w * (positions[row[c]] - p);
+    }
+    const Eigen::Vector3d centroid = sq / sw;
+    Eigen::Matrix3d cov = centroid * centroid.transpose(); // the point itself
+    for (std::size_t c = 0; c < k; ++c) {
+      const Eigen::Vector3d q = positions[row[c]] - p - centroid;
+      cov.noalias() += gaussian(d2[c], h2) * q * q.transpose();
+    }
+    const SymmetricEigen3 eig = symmetricEigen3(cov);
+    // No plane: every point on one spot (trace 0) or on one line (a single non-zero spread).
+    if (!(eig.values(1) > 1e-12 * eig.values(2))) {
+      ++degenerate;
+      out.normals[i] = eig.values(2) > 0 ? anyPerpendicular(eig.vectors.col(2))
+                                         : Eigen::Vector3d::UnitZ().eval();
+      out.plane_residuals[i] = 0;
+      continue;
+    }
+    out.normals[i] = eig.vectors.col(0);
+    out.plane_residuals[i] = std::sqrt(std::max(eig.values(0), 0.0) / sw);
+  }
+  out.degenerate = degenerate;
+  return out;
+}
+
+} // namespace hps
