@@ -1,0 +1,56 @@
+#pragma once
+/// \file hierarchical_clustering.h
+/// \brief Algorithm 1 of the paper: bottom-up clustering over the k-NN graph U, merging
+/// the two adjacent clusters whose union is best explained by a primitive, to one root.
+
+#include <pcl_hierarchical_seg/core/cluster_tree.h>
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
+
+#include <functional>
+
+namespace hps {
+
+struct ClusteringOptions
+{
+  /// Primitive types that compete for Cost(e).
+  PrimitiveMask primitives = kAllPrimitives;
+  /// RMS residual (length units) below which a union counts as perfectly explained (cost 0).
+  /// Section 3.3: below ~8 points every primitive interpolates and the early costs are ~0;
+  /// what is left is round-off and float quantisation of the input, which would otherwise
+  /// decide the early order at random. Flooring makes those merges exact ties, broken by the
+  /// deterministic rule of the queue (see buildClusterTree). Typically 1e-5 of the diagonal.
+  double cost_floor_rms = 0;
+  /// The input's bounding-box diagonal, for ClusterTree::relativeRms(); 0: computed here.
+  double bbox_diagonal = 0;
+  /// OpenMP threads for evaluating the arcs of a new node; <= 0: omp_get_max_threads().
+  int threads = 0;
+  /// Called now and then with (merges done, merges in all); may be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+/// Runs Algorithm 1 to the root and returns the whole tree.
+///
+/// Every arc of U is keyed by Cost(e) = min over the enabled types of the weighted sum of
+/// squared residuals of the union's best fit (section 3.1, fits of section 4). The cheapest
+/// arc is contracted, duplicate arcs at the new node are merged, and the costs of all arcs
+/// incident to it are recomputed, exactly as printed. When U has several connected
+/// components, the arcs of their Euclidean minimum spanning tree (componentBridges()) are
+/// added and contracted after every arc of U (section 5), so there is one root.
+///
+/// Ties are broken by (cost, larger node id, smaller node id), smallest first: older
+/// clusters merge first, so a wave of zero-cost merges pairs up the points evenly instead of
+/// growing one chain; the same input always gives the same tree.
+///
+/// \param data positions (and normals, weights, curvatures as the enabled types need; a
+///        type whose inputs are missing simply never fits).
+/// \param graph U over the same N points (symmetricKnnGraph()).
+/// \throws std::invalid_argument on an empty cloud or a graph of another size.
+ClusterTree
+buildClusterTree(const PointData& data, const NeighbourGraph& graph,
+                 const ClusteringOptions& options = {});
+
+/// The bounding-box diagonal of the points (0 for fewer than two distinct points).
+double
+boundingBoxDiagonal(const std::vector<Eigen::Vector3d>& positions);
+
+} // namespace hps

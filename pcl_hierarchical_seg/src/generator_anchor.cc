@@ -1,1 +1,0 @@
-// Keeps hps_generator a valid library while src/generator/ is empty.
