@@ -379,6 +379,19 @@ requireTableOf(const KnnTable& table, const std::vector<Eigen::Vector3d>& positi
   requireFinite(caller, positions);
 }
 
+void
+requireNormals(const std::vector<Eigen::Vector3d>& normals, std::size_t count,
+               const char* caller)
+{
+  if (normals.size() != count)
+    throw std::invalid_argument(where(caller) + std::to_string(normals.size()) +
+                                " normals for " + std::to_string(count) + " points");
+  for (std::size_t i = 0; i < count; ++i)
+    if (!normals[i].allFinite() || !(normals[i].squaredNorm() > 0))
+      throw std::invalid_argument(where(caller) + "normal " + std::to_string(i) +
+                                  " is zero or not finite");
+}
+
 // ---------------------------------------------------------------------------------------
 // The symmetric graph
 

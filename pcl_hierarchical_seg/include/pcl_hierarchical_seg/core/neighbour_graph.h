@@ -122,6 +122,12 @@ void
 requireTableOf(const KnnTable& table, const std::vector<Eigen::Vector3d>& positions,
                const char* caller);
 
+/// The normal check the stages that read normals share: throws std::invalid_argument, prefixed
+/// with `caller`, unless `normals` has `count` entries, all finite and non-zero.
+void
+requireNormals(const std::vector<Eigen::Vector3d>& normals, std::size_t count,
+               const char* caller);
+
 /// A symmetric graph over N points in compressed sparse row form: the neighbours of point i are
 /// targets[offsets[i] .. offsets[i + 1]), sorted ascending, without duplicates or self loops.
 /// Each undirected edge {i, j} is stored as the two arcs i -> j and j -> i.

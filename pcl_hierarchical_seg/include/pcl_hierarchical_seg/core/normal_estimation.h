@@ -39,7 +39,8 @@ struct NormalEstimate
   std::vector<Eigen::Vector3d> normals;
   /// N weighted RMS distances (length units) of the neighbourhood to its least-squares plane,
   /// sqrt(lambda_min / sum of weights): about the noise sigma on a noisy plane, plus a
-  /// curvature term (~ kappa h^2 / 8) on a curved surface.
+  /// curvature term on a curved surface (kappa h^2 / (4 sqrt 3) for a uniform disc of radius
+  /// h).
   std::vector<double> plane_residuals;
   /// Points whose neighbourhood spans no plane (all neighbours coincident or collinear): their
   /// normal is any unit vector perpendicular to the line (deterministic) and their residual 0.
