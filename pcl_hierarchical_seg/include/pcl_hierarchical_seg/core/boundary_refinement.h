@@ -1,0 +1,55 @@
+#pragma once
+/// \file boundary_refinement.h
+/// \brief Algorithm 2 of the paper (section 3.3): boundary points jump to the adjacent
+/// cluster whose best-fitting primitive is closer.
+///
+/// The early merges of Algorithm 1 are arbitrary (every primitive interpolates fewer than
+/// eight points), so cut segments inherit jagged boundaries. Each round fits a primitive to
+/// every cluster, then moves boundary points (those with a neighbour in another cluster) to
+/// the neighbouring cluster whose primitive is nearest, sweeping until no point moves; the
+/// next round refits. As printed, Algorithm 2's "break" sits inside the arc loop; the text
+/// (and this code) stops when a whole round, refit included, moves nothing.
+
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
+#include <pcl_hierarchical_seg/core/segmentation.h>
+
+#include <vector>
+
+namespace hps {
+
+struct BoundaryRefinementOptions
+{
+  /// n_max of Algorithm 2 (the paper never needed more than four).
+  int max_rounds = 4;
+  /// Assignment sweeps per round at most (each sweep strictly lowers every moved point's
+  /// distance to its primitive, so they end anyway; this bounds the time).
+  int max_sweeps = 50;
+  /// How the clusters' primitives are fitted each round.
+  SegmentFitOptions fit;
+  int threads = 0;
+};
+
+struct BoundaryRefinementResult
+{
+  int rounds = 0;         ///< rounds run
+  std::size_t moved = 0;  ///< point moves in all
+  bool converged = false; ///< the last round moved nothing
+};
+
+/// Refines `labels` in place. Points labelled kUnlabelled never move and are never moved to.
+/// A cluster that no primitive fits (fewer than 3 points, degenerate) has no distance: its
+/// points move to any adjacent cluster that has one, so slivers dissolve.
+/// \param graph U (the paper walks the k-NN arcs; U holds them both ways).
+/// \param movable optional, indexed by label: only points of labels marked true move, and only
+///        to such labels (the local variant: a selected cluster and its neighbours).
+BoundaryRefinementResult
+refineBoundaries(const PointData& data, const NeighbourGraph& graph,
+                 std::vector<std::uint32_t>& labels, const BoundaryRefinementOptions& options,
+                 const std::vector<bool>* movable = nullptr);
+
+/// The labels of the clusters adjacent to `label` in U (excluding it), ascending.
+std::vector<std::uint32_t>
+adjacentLabels(const NeighbourGraph& graph, const std::vector<std::uint32_t>& labels,
+               std::uint32_t label);
+
+} // namespace hps

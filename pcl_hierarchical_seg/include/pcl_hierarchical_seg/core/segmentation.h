@@ -1,0 +1,54 @@
+#pragma once
+/// \file segmentation.h
+/// \brief A flat segmentation: per-point labels, and per segment its points and primitive.
+
+#include <pcl_hierarchical_seg/core/cluster_tree.h>
+#include <pcl_hierarchical_seg/core/primitive_selection.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace hps {
+
+/// Label of a point that belongs to no segment (NaN input, or an outlier left out).
+constexpr std::uint32_t kUnlabelled = 0xFFFFFFFFu;
+
+/// How a segment's primitive is chosen and fitted.
+struct SegmentFitOptions
+{
+  PrimitiveMask primitives = kAllPrimitives;
+  /// Type selection (the simplest type that explains the segment, primitive_selection.h).
+  PrimitiveSelectionOptions selection;
+  /// Polish the chosen primitive on the true geometric residual (geometric_refinement.h).
+  bool geometric_refinement = true;
+};
+
+struct Segment
+{
+  std::vector<PointIndex> points; ///< ascending
+  PrimitiveFit fit;               ///< status Ok unless no type fits (e.g. under 3 points)
+  double weight_sum = 0;
+  double relative_rms = 0; ///< sqrt(residual / weight_sum) / bbox diagonal
+  NodeId node = kNoNode;   ///< the tree node it was cut as, until refinement moves points
+};
+
+struct Segmentation
+{
+  std::vector<std::uint32_t> labels; ///< one per point: segment index or kUnlabelled
+  std::vector<Segment> segments;
+};
+
+/// Fits one segment's points: every enabled type, the selected one, then its polish.
+PrimitiveFit
+fitSegment(const PointSubset& points, const SegmentFitOptions& options);
+
+/// Groups points by label into segments, renumbered so that segment 0 is the largest (ties:
+/// the one holding the smallest point index), and fits each (in parallel). Labels equal to
+/// kUnlabelled stay so.
+/// \param node_of_label optional tree node per input label (empty: none).
+Segmentation
+makeSegmentation(const PointData& data, const std::vector<std::uint32_t>& labels,
+                 const SegmentFitOptions& options, double bbox_diagonal,
+                 const std::vector<NodeId>& node_of_label = {}, int threads = 0);
+
+} // namespace hps

@@ -1,0 +1,116 @@
+#include <pcl_hierarchical_seg/core/boundary_refinement.h>
+
+#include <algorithm>
+#include <limits>
+#include <omp.h>
+#include <optional>
+
+namespace hps {
+
+namespace {
+bool
+isMovable(const std::vector<bool>* movable, std::uint32_t label)
+{
+  if (label == kUnlabelled)
+    return false;
+  return !movable || (label < movable->size() && (*movable)[label]);
+}
+} // namespace
+
+BoundaryRefinementResult
+refineBoundaries(const PointData& data, const NeighbourGraph& graph,
+                 std::vector<std::uint32_t>& labels, const BoundaryRefinementOptions& options,
+                 const std::vector<bool>* movable)
+{
+  BoundaryRefinementResult result;
+  const std::size_t n = labels.size();
+  if (n == 0 || graph.size() != n)
+    return result;
+  std::uint32_t label_count = 0;
+  for (std::uint32_t l : labels)
+    if (l != kUnlabelled)
+      label_count = std::max(label_count, l + 1);
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+
+  std::vector<std::optional<Primitive>> primitive(label_count);
+  std::vector<std::vector<PointIndex>> members(label_count);
+  for (int round = 0; round < options.max_rounds; ++round) {
+    ++result.rounds;
+    // 1. The best-fitting primitive of every cluster that may take part.
+    for (auto& m : members)
+      m.clear();
+    for (std::size_t p = 0; p < n; ++p)
+      if (isMovable(movable, labels[p]))
+        members[labels[p]].push_back(static_cast<PointIndex>(p));
+#pragma omp parallel for schedule(dynamic) num_threads(threads)
+    for (std::size_t l = 0; l < label_count; ++l) {
+      primitive[l].reset();
+      if (members[l].empty())
+        continue;
+      const PrimitiveFit fit =
+          fitSegment(PointSubset::of(data, members[l].data(), members[l].size()), options.fit);
+      if (fit.ok())
+        primitive[l] = fit.primitive;
+    }
+    auto distanceTo = [&](std::uint32_t l, const Eigen::Vector3d& x) {
+      return primitive[l] ? distance(*primitive[l], x)
+                          : std::numeric_limits<double>::infinity();
+    };
+
+    // 2. Boundary points jump to the nearest adjacent primitive, sweep after sweep.
+    std::size_t moved_this_round = 0;
+    for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
+      std::size_t moved = 0;
+      for (std::size_t p = 0; p < n; ++p) {
+        const std::uint32_t own = labels[p];
+        if (!isMovable(movable, own))
+          continue;
+        const Eigen::Vector3d& x = data.positions[p];
+        std::uint32_t best = own;
+        double best_d = distanceTo(own, x);
+        for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q) {
+          const std::uint32_t other = labels[*q];
+          if (other == own || other == best || !isMovable(movable, other))
+            continue;
+          const double d = distanceTo(other, x);
+          if (d < best_d) { // strictly closer: ties keep the point where it is
+            best_d = d;
+            best = other;
+          }
+        }
+        if (best != own) {
+          labels[p] = best;
+          ++moved;
+        }
+      }
+      moved_this_round += moved;
+      if (moved == 0)
+        break;
+    }
+    result.moved += moved_this_round;
+    if (moved_this_round == 0) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+std::vector<std::uint32_t>
+adjacentLabels(const NeighbourGraph& graph, const std::vector<std::uint32_t>& labels,
+               std::uint32_t label)
+{
+  std::vector<std::uint32_t> out;
+  for (std::size_t p = 0; p < labels.size(); ++p) {
+    if (labels[p] != label)
+      continue;
+    for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
+      if (labels[*q] != label && labels[*q] != kUnlabelled)
+        out.push_back(labels[*q]);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+} // namespace hps

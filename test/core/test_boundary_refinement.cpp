@@ -1,0 +1,81 @@
+// Tests of Algorithm 2 (core/boundary_refinement.h): a jagged boundary between two planes is
+// straightened; the local variant touches only the clusters it is given.
+#include <pcl_hierarchical_seg/core/boundary_refinement.h>
+
+#include <gtest/gtest.h>
+
+#include "primitive_sampling.h"
+
+using namespace hps_test;
+
+namespace {
+/// A roof: two planes meeting at a 60-degree ridge along the x axis, points of the first
+/// plane at y < 0 and of the second at y > 0.
+struct Roof
+{
+  hps::PointData data;
+  std::vector<std::uint32_t> truth;
+};
+
+Roof
+roof(std::mt19937_64& rng, int per_side)
+{
+  Roof r;
+  const double slope = std::tan(kPi / 6);
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < per_side; ++i) {
+      const double x = uniform(rng, 0, 2), t = uniform(rng, 0, 1);
+      const double y = side ? t : -t;
+      r.data.positions.emplace_back(x, y, -slope * std::abs(y));
+      r.data.normals.push_back(Eigen::Vector3d(0, side ? slope : -slope, 1).normalized());
+      r.truth.push_back(static_cast<std::uint32_t>(side));
+    }
+  return r;
+}
+} // namespace
+
+TEST(BoundaryRefinement, StraightensAJaggedBoundary)
+{
+  std::mt19937_64 rng(101);
+  Roof r = roof(rng, 800);
+  const hps::NeighbourGraph graph =
+      hps::symmetricKnnGraph(hps::bruteForceKnnTable(r.data.positions, 10), 10);
+  // Jag the boundary: points within 0.15 of the ridge take the other side's label at random.
+  std::vector<std::uint32_t> labels = r.truth;
+  std::size_t wrong_before = 0;
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    if (std::abs(r.data.positions[p].y()) < 0.15 && uniform(rng, 0, 1) < 0.5) {
+      labels[p] = 1 - labels[p];
+      ++wrong_before;
+    }
+  ASSERT_GT(wrong_before, 50u);
+  const hps::BoundaryRefinementResult result = hps::refineBoundaries(r.data, graph, labels, {});
+  std::size_t wrong_after = 0;
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    wrong_after += labels[p] != r.truth[p] && std::abs(r.data.positions[p].y()) > 1e-9;
+  EXPECT_EQ(wrong_after, 0u) << "from " << wrong_before;
+  EXPECT_TRUE(result.converged);
+  EXPECT_LE(result.rounds, 4);
+}
+
+TEST(BoundaryRefinement, SliversDissolveAndTheLocalVariantStaysLocal)
+{
+  std::mt19937_64 rng(102);
+  Roof r = roof(rng, 600);
+  const hps::NeighbourGraph graph =
+      hps::symmetricKnnGraph(hps::bruteForceKnnTable(r.data.positions, 10), 10);
+  std::vector<std::uint32_t> labels = r.truth;
+  // Two points of side 0 form their own cluster 2: no primitive fits them, so they dissolve.
+  labels[0] = labels[1] = 2;
+  std::vector<std::uint32_t> global = labels;
+  hps::refineBoundaries(r.data, graph, global, {});
+  EXPECT_EQ(std::count(global.begin(), global.end(), 2u), 0);
+  // Only clusters 0 and 2 may change: no point of cluster 1 moves, and none moves into it.
+  std::vector<std::uint32_t> local = labels;
+  const std::vector<bool> movable = { true, false, true };
+  hps::refineBoundaries(r.data, graph, local, {}, &movable);
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    EXPECT_EQ(local[p] == 1u, labels[p] == 1u);
+  EXPECT_EQ(std::count(local.begin(), local.end(), 2u), 0);
+  EXPECT_EQ(hps::adjacentLabels(graph, r.truth, 0), (std::vector<std::uint32_t>{ 1 }));
+}
