@@ -10,7 +10,7 @@ hps_set_warnings(hps_core)
 
 # The ground-truth model generator (Eigen only): CAD-like parts with per-point labels.
 file(GLOB HPS_GENERATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/generator/*.cpp)
-add_library(hps_generator STATIC ${HPS_GENERATOR_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/src/generator_anchor.cc)
+add_library(hps_generator STATIC ${HPS_GENERATOR_SOURCES})
 add_library(pcl_hierarchical_seg::hps_generator ALIAS hps_generator)
 target_link_libraries(hps_generator PUBLIC hps_core PRIVATE nlohmann_json::nlohmann_json)
 hps_set_warnings(hps_generator)
