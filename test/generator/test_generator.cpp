@@ -81,6 +81,7 @@ TEST_P(EveryModel, LabelsAreContiguousAndEveryPatchIsSampled)
   }
   for (std::size_t k = 0; k < m.patches.size(); ++k) {
     EXPECT_EQ(m.patches[k].label, k);
+    EXPECT_EQ(m.patches[k].type, hps::typeOf(m.patches[k].primitive));
     EXPECT_EQ(m.patches[k].n_points, counts[k]) << m.patches[k].role;
     // Every patch keeps at least ~0.3 % of the points, so that its ground truth means
     // something.

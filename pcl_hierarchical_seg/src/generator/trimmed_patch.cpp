@@ -461,7 +461,7 @@ patchBounds(const PatchGeometry& patch, const Eigen::Isometry3d& pose)
 PrimitiveType
 patchType(const PatchGeometry& patch)
 {
-  return static_cast<PrimitiveType>(patch.index());
+  return typeOf(carrierPrimitive(patch));
 }
 
 } // namespace hps::generator

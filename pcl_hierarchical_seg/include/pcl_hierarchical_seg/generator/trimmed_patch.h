@@ -184,8 +184,9 @@ struct TorusBand
   validate() const;
 };
 
-/// The alternatives are in PrimitiveType order, so index() is the type code.
-using PatchGeometry = std::variant<PlanarFace, CylinderBand, ConeBand, SphereZone, TorusBand>;
+/// One trimmed patch of any type (the alternatives are in PrimitiveType order, but use
+/// patchType() rather than index()).
+using PatchGeometry = std::variant<PlanarFace, SphereZone, CylinderBand, ConeBand, TorusBand>;
 
 /// A face of a part: its geometry and what it is ("top face", "hole wall", "fillet").
 struct SurfacePatch
@@ -211,6 +212,7 @@ patchContains(const PatchGeometry& patch, const Eigen::Vector3d& p, double toler
 /// Throws std::logic_error for a malformed patch (non-positive radius, empty range, ...).
 void
 validatePatch(const PatchGeometry& patch);
+/// The type of the patch's carrier primitive.
 PrimitiveType
 patchType(const PatchGeometry& patch);
 /// Axis-aligned bounds of the patch moved by `pose`: exact for planar faces (their outer
