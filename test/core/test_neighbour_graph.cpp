@@ -37,15 +37,6 @@ gridWithDuplicates(int side)
   return p;
 }
 
-void
-expectSameTable(const hps::KnnTable& a, const hps::KnnTable& b)
-{
-  ASSERT_EQ(a.k, b.k);
-  ASSERT_EQ(a.point_count, b.point_count);
-  EXPECT_EQ(a.neighbours, b.neighbours);
-  EXPECT_EQ(a.sq_distances, b.sq_distances);
-}
-
 } // namespace
 
 TEST(NeighbourGraph, RTreeTableMatchesBruteForceOnRandomClouds)
@@ -56,8 +47,8 @@ TEST(NeighbourGraph, RTreeTableMatchesBruteForceOnRandomClouds)
     const std::size_t k = 3 + 7 * seed;
     const hps::KnnTable oracle = hps::bruteForceKnnTable(cloud, k);
     hps::validateKnnTable(oracle);
-    expectSameTable(hps::computeKnnTable(cloud, k, 1), oracle);
-    expectSameTable(hps::computeKnnTable(cloud, k, 2), oracle);
+    EXPECT_TRUE(hps::computeKnnTable(cloud, k, 1) == oracle);
+    EXPECT_TRUE(hps::computeKnnTable(cloud, k, 2) == oracle);
   }
 }
 
@@ -67,7 +58,7 @@ TEST(NeighbourGraph, TiesAndDuplicatesAreBrokenByIndex)
   for (std::size_t k : { 1, 4, 10, 20 }) {
     const hps::KnnTable oracle = hps::bruteForceKnnTable(cloud, k);
     hps::validateKnnTable(oracle);
-    expectSameTable(hps::computeKnnTable(cloud, k, 2), oracle);
+    EXPECT_TRUE(hps::computeKnnTable(cloud, k, 2) == oracle);
     // Independently of finishKnnRow: a point left out at the k-th distance has a larger index
     // than every kept point at that distance, and nothing left out is nearer.
     for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -102,7 +93,7 @@ TEST(NeighbourGraph, ManyCoincidentPointsStillGiveKOtherPoints)
   cloud.emplace_back(5, 5, 5);
   const hps::KnnTable t = hps::computeKnnTable(cloud, 10);
   hps::validateKnnTable(t);
-  expectSameTable(t, hps::bruteForceKnnTable(cloud, 10));
+  EXPECT_TRUE(t == hps::bruteForceKnnTable(cloud, 10));
   // Row 0: the next ten copies by index.
   for (std::size_t c = 0; c < 10; ++c)
     EXPECT_EQ(t.row(0)[c], c + 1);

@@ -24,18 +24,24 @@ median(std::vector<double> v)
   return v[v.size() / 2];
 }
 
+/// Appends n random points of the unit square [x0, x0 + 1] x [0, 1] of the plane z = 0.
+void
+addUnitSquare(std::vector<Eigen::Vector3d>& p, int n, double x0, std::mt19937_64& rng)
+{
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < n; ++i)
+    p.emplace_back(x0 + u(rng), u(rng), 0);
+}
+
 } // namespace
 
 TEST(SplatWeights, DensityVaryingFourTimesBetweenHalves)
 {
   // The rectangle [0, 2] x [0, 1] of the plane z = 0, the left half 4x denser.
   std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(0, 1);
   std::vector<Eigen::Vector3d> p;
-  for (int i = 0; i < 8000; ++i)
-    p.emplace_back(u(rng), u(rng), 0);
-  for (int i = 0; i < 2000; ++i)
-    p.emplace_back(1 + u(rng), u(rng), 0);
+  addUnitSquare(p, 8000, 0, rng);
+  addUnitSquare(p, 2000, 1, rng);
   const std::size_t k = 20;
   const std::vector<double> w = hps::splatWeights(hps::computeKnnTable(p, k), k);
   EXPECT_NEAR(mean(w), 1.0, 1e-12);
@@ -63,10 +69,8 @@ TEST(SplatWeights, DensityVaryingFourTimesBetweenHalves)
 TEST(SplatWeights, DuplicatesAreFlooredAndDegenerateCloudsGetOnes)
 {
   std::mt19937_64 rng(4);
-  std::uniform_real_distribution<double> u(0, 1);
   std::vector<Eigen::Vector3d> p;
-  for (int i = 0; i < 500; ++i)
-    p.emplace_back(u(rng), u(rng), 0);
+  addUnitSquare(p, 500, 0, rng);
   for (int i = 0; i < 12; ++i)
     p.push_back(p[0]); // 13 copies of point 0: its 10th neighbour is at distance 0
   const std::vector<double> w = hps::splatWeights(hps::computeKnnTable(p, 10), 10, 0.05);

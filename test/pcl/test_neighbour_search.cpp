@@ -50,15 +50,6 @@ positionsOf(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& indices)
   return p;
 }
 
-void
-expectSameTable(const hps::KnnTable& a, const hps::KnnTable& b)
-{
-  ASSERT_EQ(a.k, b.k);
-  ASSERT_EQ(a.point_count, b.point_count);
-  EXPECT_EQ(a.neighbours, b.neighbours);
-  EXPECT_EQ(a.sq_distances, b.sq_distances);
-}
-
 } // namespace
 
 TEST(NeighbourSearch, MatchesBruteForceOracleOnRandomClouds)
@@ -68,7 +59,7 @@ TEST(NeighbourSearch, MatchesBruteForceOracleOnRandomClouds)
     const auto cloud = randomCloud<pcl::PointXYZ>(300 * seed, seed, finite);
     const hps::KnnTable oracle = hps::bruteForceKnnTable(positionsOf(cloud, finite), 25);
     for (int threads : { 1, 2 })
-      expectSameTable(hps::computeKnnTable(cloud, finite, 25, nullptr, threads), oracle);
+      EXPECT_TRUE(hps::computeKnnTable(cloud, finite, 25, nullptr, threads) == oracle);
   }
 }
 
@@ -84,8 +75,8 @@ TEST(NeighbourSearch, GridTiesMatchTheOracle)
   for (std::size_t i = 0; i < all.size(); ++i)
     all[i] = static_cast<int>(i);
   for (std::size_t k : { 4, 10, 20 })
-    expectSameTable(hps::computeKnnTable(cloud, all, k),
-                    hps::bruteForceKnnTable(positionsOf(cloud, all), k));
+    EXPECT_TRUE(hps::computeKnnTable(cloud, all, k) ==
+                hps::bruteForceKnnTable(positionsOf(cloud, all), k));
 }
 
 TEST(NeighbourSearch, UserSearchAndOtherPointTypes)
@@ -97,12 +88,11 @@ TEST(NeighbourSearch, UserSearchAndOtherPointTypes)
   pcl::search::KdTree<pcl::PointXYZRGBNormal>::Ptr tree(
       new pcl::search::KdTree<pcl::PointXYZRGBNormal>);
   tree->setInputCloud(cloud);
-  expectSameTable(hps::computeKnnTable<pcl::PointXYZRGBNormal>(*cloud, finite, 12, tree),
-                  oracle);
+  EXPECT_TRUE(hps::computeKnnTable<pcl::PointXYZRGBNormal>(*cloud, finite, 12, tree) == oracle);
   // A subset of the rows: the search holds more points than the table; they are skipped.
   const pcl::Indices half(finite.begin(), finite.begin() + 200);
-  expectSameTable(hps::computeKnnTable<pcl::PointXYZRGBNormal>(*cloud, half, 12, tree),
-                  hps::bruteForceKnnTable(positionsOf(*cloud, half), 12));
+  EXPECT_TRUE(hps::computeKnnTable<pcl::PointXYZRGBNormal>(*cloud, half, 12, tree) ==
+              hps::bruteForceKnnTable(positionsOf(*cloud, half), 12));
   // A search bound to a copy of the cloud is refused.
   const auto copy = cloud->makeShared();
   pcl::search::KdTree<pcl::PointXYZRGBNormal>::Ptr other(
@@ -122,8 +112,8 @@ TEST(NeighbourSearch, UserSearchAndOtherPointTypes)
   const auto rgb = randomCloud<pcl::PointXYZRGB>(200, 2, f3);
   const auto pn = randomCloud<pcl::PointNormal>(200, 2, f4);
   const hps::KnnTable t = hps::computeKnnTable(xyzi, f2, 8);
-  expectSameTable(hps::computeKnnTable(rgb, f3, 8), t);
-  expectSameTable(hps::computeKnnTable(pn, f4, 8), t);
+  EXPECT_TRUE(hps::computeKnnTable(rgb, f3, 8) == t);
+  EXPECT_TRUE(hps::computeKnnTable(pn, f4, 8) == t);
 }
 
 TEST(NeighbourSearch, TinyCloudsAndBadInput)

@@ -4,7 +4,6 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
-#include <omp.h>
 
 namespace hps {
 
@@ -111,12 +110,7 @@ estimateCurvatures(const std::vector<Eigen::Vector3d>& positions,
   out.curvatures.resize(n);
   if (params.directions)
     out.min_directions.resize(n);
-  std::size_t degenerate = 0;
-  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) reduction(+ : degenerate)                          \
-    num_threads(params.threads > 0 ? params.threads : omp_get_max_threads())
-  for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
+  out.degenerate = countInParallel(n, params.threads, [&](std::size_t i) {
     const PointIndex* row = table.row(i);
     const float* d2 = table.sqDistanceRow(i);
     const double h2 = k > 0 ? static_cast<double>(d2[k - 1]) : 0.0;
@@ -124,16 +118,16 @@ estimateCurvatures(const std::vector<Eigen::Vector3d>& positions,
     for (std::size_t c = 0; c < k; ++c)
       fit.add(positions[row[c]], curvatureWeight(params.weighting, d2[c], h2));
     PrincipalCurvatureEstimate est;
-    if (!fit.solve(est)) {
-      ++degenerate;
+    const bool solved = fit.solve(est);
+    if (!solved) {
       est = PrincipalCurvatureEstimate();
       est.dir1 = anyPerpendicular(normals[i].normalized());
     }
     out.curvatures[i] = Eigen::Vector2d(est.k1, est.k2);
     if (params.directions)
       out.min_directions[i] = est.dir1;
-  }
-  out.degenerate = degenerate;
+    return !solved;
+  });
   return out;
 }
 

@@ -392,6 +392,18 @@ requireNormals(const std::vector<Eigen::Vector3d>& normals, std::size_t count,
                                   " is zero or not finite");
 }
 
+std::size_t
+countInParallel(std::size_t n, int threads, const std::function<bool(std::size_t)>& body)
+{
+  std::size_t counted = 0;
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(+ : counted)                             \
+    num_threads(threads > 0 ? threads : omp_get_max_threads())
+  for (std::ptrdiff_t i = 0; i < count; ++i)
+    counted += body(static_cast<std::size_t>(i)) ? 1 : 0;
+  return counted;
+}
+
 // ---------------------------------------------------------------------------------------
 // The symmetric graph
 

@@ -1,8 +1,8 @@
 #include <pcl_hierarchical_seg/core/linear_algebra.h>
 #include <pcl_hierarchical_seg/core/normal_estimation.h>
 
+#include <algorithm>
 #include <cmath>
-#include <omp.h>
 
 namespace hps {
 
@@ -44,12 +44,7 @@ estimateNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& t
   NormalEstimate out;
   out.normals.resize(n);
   out.plane_residuals.resize(n);
-  std::size_t degenerate = 0;
-  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) reduction(+ : degenerate)                          \
-    num_threads(params.threads > 0 ? params.threads : omp_get_max_threads())
-  for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
+  out.degenerate = countInParallel(n, params.threads, [&](std::size_t i) {
     const Eigen::Vector3d& p = positions[i];
     const PointIndex* row = table.row(i);
     const float* d2 = table.sqDistanceRow(i);
@@ -74,16 +69,15 @@ estimateNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& t
     const SymmetricEigen3 eig = symmetricEigen3(cov);
     // No plane: every point on one spot (trace 0) or on one line (a single non-zero spread).
     if (!(eig.values(1) > 1e-12 * eig.values(2))) {
-      ++degenerate;
       out.normals[i] = eig.values(2) > 0 ? anyPerpendicular(eig.vectors.col(2))
                                          : Eigen::Vector3d::UnitZ().eval();
       out.plane_residuals[i] = 0;
-      continue;
+      return true;
     }
     out.normals[i] = eig.vectors.col(0);
     out.plane_residuals[i] = std::sqrt(std::max(eig.values(0), 0.0) / sw);
-  }
-  out.degenerate = degenerate;
+    return false;
+  });
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -69,6 +70,14 @@ struct KnnTable
   std::size_t
   columnsFor(std::size_t wanted) const;
 };
+
+/// Same columns, rows, neighbours and distances.
+inline bool
+operator==(const KnnTable& a, const KnnTable& b)
+{
+  return a.k == b.k && a.point_count == b.point_count && a.neighbours == b.neighbours &&
+         a.sq_distances == b.sq_distances;
+}
 
 /// Brute-force k-NN table in O(N^2 k): the oracle for the fast paths, and fine for a few
 /// thousand points.
@@ -127,6 +136,12 @@ requireTableOf(const KnnTable& table, const std::vector<Eigen::Vector3d>& positi
 void
 requireNormals(const std::vector<Eigen::Vector3d>& normals, std::size_t count,
                const char* caller);
+
+/// Runs body(i) for i in [0, n) with `#pragma omp parallel for schedule(static)` on `threads`
+/// threads (<= 0: omp_get_max_threads()), and returns how many calls returned true (e.g. the
+/// degenerate points). body must only write the state of point i.
+std::size_t
+countInParallel(std::size_t n, int threads, const std::function<bool(std::size_t)>& body);
 
 /// A symmetric graph over N points in compressed sparse row form: the neighbours of point i are
 /// targets[offsets[i] .. offsets[i + 1]), sorted ascending, without duplicates or self loops.
