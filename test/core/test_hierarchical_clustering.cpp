@@ -118,7 +118,7 @@ TEST(HierarchicalClustering, MatchesTheNaiveAlgorithmMergeForMerge)
   std::mt19937_64 rng(91);
   const Sample s = smallPart(rng, 50);
   const hps::NeighbourGraph graph = graphOf(s.data, 6);
-  hps::ClusteringOptions options;
+  hps::ClusteringOptions options = hps::ClusteringOptions::reference();
   options.cost_floor_rms = 1e-9;
   const hps::ClusterTree tree = hps::buildClusterTree(s.data, graph, options);
   const std::vector<Merge> oracle = naiveAlgorithmOne(s.data, graph, options.cost_floor_rms);

@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/core/cluster_statistics.h>
 #include <pcl_hierarchical_seg/core/component_bridges.h>
 #include <pcl_hierarchical_seg/core/hierarchical_clustering.h>
 #include <pcl_hierarchical_seg/core/primitive_selection.h>
@@ -15,10 +16,17 @@ namespace {
 struct QueuedArc
 {
   bool bridge;
-  double cost;
+  double cost;      ///< the cost, or (not fresh) a lower bound of it
   NodeId high, low; ///< the two end nodes, high > low
   PrimitiveType type;
   bool has_fit;
+  bool fresh; ///< cost is the arc's true cost, not a lower bound
+
+  auto
+  key() const
+  {
+    return std::tie(bridge, cost, high, low);
+  }
 };
 
 /// Priority order: ordinary arcs before bridges, then cost, then the older pair.
@@ -27,15 +35,15 @@ struct Later
   bool
   operator()(const QueuedArc& a, const QueuedArc& b) const
   {
-    return std::tie(a.bridge, a.cost, a.high, a.low) >
-           std::tie(b.bridge, b.cost, b.high, b.low);
+    return a.key() > b.key();
   }
 };
 
 struct Neighbour
 {
   NodeId node;
-  bool bridge; ///< the only arcs between the two clusters are bridge arcs
+  bool bridge;  ///< the only arcs between the two clusters are bridge arcs
+  double known; ///< the key the arc is queued with (its cost or a lower bound of it)
 };
 
 /// Cost(e) of the union of two clusters, with the type that achieves it.
@@ -46,27 +54,50 @@ struct ArcCost
   bool has_fit = false;
 };
 
+/// Per-thread buffers, reused so that an evaluation allocates nothing.
+struct Scratch
+{
+  std::vector<PointIndex> points;
+};
+
 class Engine
 {
 public:
   Engine(const PointData& data, const NeighbourGraph& graph, const ClusteringOptions& options) :
-    data_(data), options_(options), n_(data.size())
+    data_(data), options_(options), n_(data.size()), sampled_(options.sample_size > 0),
+    capacity_(options.sample_size)
   {
     const std::size_t nodes = 2 * n_ - 1;
-    members_.resize(nodes);
+    if (sampled_) {
+      samples_.resize(nodes);
+      moments_.resize(nodes);
+    } else {
+      members_.resize(nodes);
+    }
+    count_.assign(nodes, 0);
+    weight_.assign(nodes, 0);
+    own_cost_.assign(nodes, 0);
     adjacency_.resize(nodes);
     alive_.assign(nodes, false);
     for (std::size_t i = 0; i < n_; ++i) {
-      members_[i] = { static_cast<PointIndex>(i) };
+      const double w = data.weights.empty() ? 1.0 : data.weights[i];
+      if (sampled_) {
+        samples_[i] = { static_cast<PointIndex>(i) };
+        moments_[i] = PlaneMoments::ofPoint(data.positions[i], w);
+      } else {
+        members_[i] = { static_cast<PointIndex>(i) };
+      }
+      count_[i] = 1;
+      weight_[i] = w;
       alive_[i] = true;
       for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
-        adjacency_[i].push_back({ *j, false });
+        adjacency_[i].push_back({ *j, false, 0.0 });
     }
     std::vector<PointIndex> component;
     const std::size_t count = connectedComponents(graph, component);
     for (const auto& [i, j] : componentBridges(data.positions, component, count)) {
-      adjacency_[i].push_back({ j, true });
-      adjacency_[j].push_back({ i, true });
+      adjacency_[i].push_back({ j, true, 0.0 });
+      adjacency_[j].push_back({ i, true, 0.0 });
     }
     for (auto& list : adjacency_)
       std::sort(list.begin(), list.end(),
@@ -79,20 +110,33 @@ public:
   std::vector<MergeRecord>
   run()
   {
-    // The initial arcs: every edge of U (and the bridges) once.
+    // The initial arcs join two single points: nothing fits two points, so they cost 0.
     for (std::size_t i = 0; i < n_; ++i)
       for (const Neighbour& nb : adjacency_[i])
         if (nb.node > i)
-          push(nb.node, static_cast<NodeId>(i), nb.bridge,
-               evaluate(nb.node, static_cast<NodeId>(i), 0));
+          queue_.push({ nb.bridge, 0.0, nb.node, static_cast<NodeId>(i), PrimitiveType::Plane,
+                        false, true });
     std::vector<MergeRecord> merges;
     merges.reserve(n_ - 1);
     const std::size_t report_every = std::max<std::size_t>(1, (n_ - 1) / 100);
     while (!queue_.empty() && merges.size() + 1 < n_) {
-      const QueuedArc arc = queue_.top();
+      QueuedArc arc = queue_.top();
       queue_.pop();
       if (!alive_[arc.high] || !alive_[arc.low])
         continue; // an end was merged since: the arc now lives on at the new node
+      if (!arc.fresh) {
+        // A lower bound reached the top: price the arc, and merge only if it still leads.
+        const ArcCost c = evaluate(arc.high, arc.low, scratch_[0]);
+        arc.cost = std::max(c.cost, 0.0);
+        arc.type = c.type;
+        arc.has_fit = c.has_fit;
+        arc.fresh = true;
+        setKnown(arc.high, arc.low, arc.cost);
+        if (!queue_.empty() && queue_.top().key() < arc.key()) {
+          queue_.push(arc);
+          continue;
+        }
+      }
       merges.push_back(contract(arc, static_cast<NodeId>(n_ + merges.size())));
       if (options_.progress && merges.size() % report_every == 0)
         options_.progress(merges.size(), n_ - 1);
@@ -103,33 +147,83 @@ public:
   }
 
 private:
-  void
-  push(NodeId a, NodeId b, bool bridge, const ArcCost& c)
-  {
-    queue_.push({ bridge, c.cost, std::max(a, b), std::min(a, b), c.type, c.has_fit });
-  }
-
-  /// Cost(e) for the union of clusters a and b, using thread slot `slot`'s buffer.
+  /// Cost(e) for the union of clusters a and b.
   ArcCost
-  evaluate(NodeId a, NodeId b, int slot)
+  evaluate(NodeId a, NodeId b, Scratch& scratch) const
   {
-    std::vector<PointIndex>& buffer = scratch_[static_cast<std::size_t>(slot)];
-    buffer.clear();
-    buffer.insert(buffer.end(), members_[a].begin(), members_[a].end());
-    buffer.insert(buffer.end(), members_[b].begin(), members_[b].end());
-    const PointSubset subset = PointSubset::of(data_, buffer.data(), buffer.size());
-    PrimitiveFits fits;
-    fitAllPrimitives(subset, options_.primitives, fits);
     ArcCost c;
-    const int best = lowestResidual(fits);
+    if (count_[a] + count_[b] < 3)
+      return c; // nothing fits two points: perfectly explained
+    std::vector<PointIndex>& buffer = scratch.points;
+    double weight_scale = 1.0;
+    PrimitiveMask types = options_.primitives;
+    double plane_cost = -1;
+    if (sampled_) {
+      mergeSamples(samples_[a], samples_[b], capacity_, buffer);
+      // The plane is exact from moments; the other types are fitted on the sample.
+      if (types & maskOf(PrimitiveType::Plane)) {
+        plane_cost = moments_[a].merged(moments_[b]).planeResidual();
+        types &= static_cast<PrimitiveMask>(~maskOf(PrimitiveType::Plane));
+      }
+    } else {
+      buffer.clear();
+      buffer.insert(buffer.end(), members_[a].begin(), members_[a].end());
+      buffer.insert(buffer.end(), members_[b].begin(), members_[b].end());
+    }
+    const PointSubset subset = PointSubset::of(data_, buffer.data(), buffer.size());
+    const double union_weight = weight_[a] + weight_[b];
+    if (sampled_ && buffer.size() < count_[a] + count_[b])
+      weight_scale = union_weight / weightSum(subset);
+    PrimitiveFits fits;
+    fitAllPrimitives(subset, types, fits);
+    int best = lowestResidual(fits);
+    double best_cost = best >= 0 ? fits[best].residual * weight_scale : 0;
+    if (plane_cost >= 0 && (best < 0 || plane_cost <= best_cost)) {
+      best = static_cast<int>(PrimitiveType::Plane);
+      best_cost = plane_cost;
+    }
     if (best < 0)
-      return c; // nothing fits (under 3 points, or degenerate such as collinear): explained
+      return c; // degenerate everywhere (collinear, coincident): explained by any fit
     c.type = static_cast<PrimitiveType>(best);
     c.has_fit = true;
-    c.cost = fits[best].residual;
-    if (c.cost <= floor2_ * weightSum(subset))
-      c.cost = 0;
+    c.cost = best_cost <= floor2_ * union_weight ? 0.0 : best_cost;
     return c;
+  }
+
+  /// Records the queued key of arc {a, b} on both sides.
+  void
+  setKnown(NodeId a, NodeId b, double cost)
+  {
+    for (auto [x, y] : { std::make_pair(a, b), std::make_pair(b, a) }) {
+      auto& list = adjacency_[x];
+      auto it = std::lower_bound(list.begin(), list.end(), y,
+                                 [](const Neighbour& nb, NodeId id) { return nb.node < id; });
+      if (it != list.end() && it->node == y)
+        it->known = cost;
+    }
+  }
+
+  /// The union's primitive for the tree, fitted on all points or on the sample.
+  PrimitiveFit
+  nodeFit(NodeId self, PrimitiveType type) const
+  {
+    if (sampled_) {
+      const std::vector<PointIndex>& s = samples_[self];
+      if (type == PrimitiveType::Plane) {
+        Eigen::Vector3d hint = Eigen::Vector3d::Zero();
+        if (!data_.normals.empty())
+          for (PointIndex p : s)
+            hint += data_.normals[p];
+        PrimitiveFit fit;
+        fit.status = FitStatus::Ok;
+        fit.primitive = moments_[self].plane(hint);
+        fit.residual = moments_[self].planeResidual();
+        return fit;
+      }
+      return fitWithResidual(type, PointSubset::of(data_, s.data(), s.size()));
+    }
+    const std::vector<PointIndex>& m = members_[self];
+    return fitWithResidual(type, PointSubset::of(data_, m.data(), m.size()));
   }
 
   MergeRecord
@@ -140,23 +234,33 @@ private:
     record.right = arc.high;
     record.cost = arc.cost;
     record.bridge = arc.bridge;
+    count_[self] = count_[arc.low] + count_[arc.high];
+    weight_[self] = weight_[arc.low] + weight_[arc.high];
+    own_cost_[self] = arc.cost;
+    record.weight_sum = weight_[self];
 
-    // Members: the larger list absorbs the smaller (each point is copied O(log N) times).
-    NodeId big = arc.low, small = arc.high;
-    if (members_[big].size() < members_[small].size())
-      std::swap(big, small);
-    members_[self] = std::move(members_[big]);
-    members_[self].insert(members_[self].end(), members_[small].begin(), members_[small].end());
-    std::vector<PointIndex>().swap(members_[small]);
-    const PointSubset subset =
-        PointSubset::of(data_, members_[self].data(), members_[self].size());
-    record.weight_sum = weightSum(subset);
+    if (sampled_) {
+      mergeSamples(samples_[arc.low], samples_[arc.high], capacity_, samples_[self]);
+      moments_[self] = moments_[arc.low].merged(moments_[arc.high]);
+      for (NodeId dead : { arc.low, arc.high })
+        std::vector<PointIndex>().swap(samples_[dead]);
+    } else {
+      // Members: the larger list absorbs the smaller (each point is copied O(log N) times).
+      NodeId big = arc.low, small = arc.high;
+      if (members_[big].size() < members_[small].size())
+        std::swap(big, small);
+      members_[self] = std::move(members_[big]);
+      members_[self].insert(members_[self].end(), members_[small].begin(),
+                            members_[small].end());
+      std::vector<PointIndex>().swap(members_[small]);
+    }
     if (arc.has_fit)
-      record.fit = fitWithResidual(arc.type, subset);
+      record.fit = nodeFit(self, arc.type);
 
     // Adjacency: the union of both lists without the two ends; an arc stays a bridge only if
-    // it was a bridge from both sides. Every neighbour swaps the two dead ids for the new one
-    // (appended: ids grow, so lists stay sorted).
+    // it was a bridge from both sides. Its lower bound is the larger of the two parent arcs'
+    // keys. Every neighbour swaps the two dead ids for the new one (appended: ids grow, so
+    // lists stay sorted).
     std::vector<Neighbour>& merged = adjacency_[self];
     const auto& la = adjacency_[arc.low];
     const auto& lb = adjacency_[arc.high];
@@ -169,7 +273,8 @@ private:
       else if (ia == la.size() || lb[ib].node < la[ia].node)
         next = lb[ib++];
       else {
-        next = { la[ia].node, la[ia].bridge && lb[ib].bridge };
+        next = { la[ia].node, la[ia].bridge && lb[ib].bridge,
+                 std::max(la[ia].known, lb[ib].known) };
         ++ia;
         ++ib;
       }
@@ -180,40 +285,59 @@ private:
     std::vector<Neighbour>().swap(adjacency_[arc.high]);
     alive_[arc.low] = alive_[arc.high] = false;
     alive_[self] = true;
-    for (const Neighbour& nb : merged) {
+    for (Neighbour& nb : merged) {
+      nb.known = std::max({ nb.known, own_cost_[self], own_cost_[nb.node] });
       auto& list = adjacency_[nb.node];
       list.erase(std::remove_if(list.begin(), list.end(),
                                 [&](const Neighbour& x) {
                                   return x.node == arc.low || x.node == arc.high;
                                 }),
                  list.end());
-      list.push_back({ self, nb.bridge });
+      list.push_back({ self, nb.bridge, nb.known });
     }
 
-    // Re-key every arc at the new node (Algorithm 1, line 9). The unions are independent,
-    // so they are evaluated in parallel when there is enough work to pay for the threads.
+    if (options_.lazy_updates) {
+      for (const Neighbour& nb : merged)
+        queue_.push({ nb.bridge, nb.known, self, nb.node, PrimitiveType::Plane, false, false });
+      return record;
+    }
+    // Eager: re-key every arc at the new node now (Algorithm 1, line 9). The unions are
+    // independent, so they are evaluated in parallel when there is enough work.
     std::vector<ArcCost> costs(merged.size());
     std::size_t work = 0;
     for (const Neighbour& nb : merged)
-      work += members_[nb.node].size() + members_[self].size();
+      work += std::min(count_[nb.node] + count_[self],
+                       sampled_ ? capacity_ * 2 : count_[nb.node] + count_[self]);
     const bool parallel = threads_ > 1 && merged.size() > 1 && work > 20000;
 #pragma omp parallel for schedule(dynamic) num_threads(threads_) if (parallel)
     for (std::size_t k = 0; k < merged.size(); ++k)
-      costs[k] = evaluate(self, merged[k].node, omp_get_thread_num());
-    for (std::size_t k = 0; k < merged.size(); ++k)
-      push(self, merged[k].node, merged[k].bridge, costs[k]);
+      costs[k] = evaluate(self, merged[k].node,
+                          scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+    for (std::size_t k = 0; k < merged.size(); ++k) {
+      merged[k].known = costs[k].cost;
+      setKnown(merged[k].node, self, costs[k].cost);
+      queue_.push({ merged[k].bridge, costs[k].cost, self, merged[k].node, costs[k].type,
+                    costs[k].has_fit, true });
+    }
     return record;
   }
 
   const PointData& data_;
   const ClusteringOptions& options_;
   std::size_t n_;
+  bool sampled_;
+  std::size_t capacity_;
   int threads_ = 1;
   double floor2_ = 0;
-  std::vector<std::vector<PointIndex>> members_;
+  std::vector<std::vector<PointIndex>> members_; ///< every point (exact fits)
+  std::vector<std::vector<PointIndex>> samples_; ///< bottom-k samples (sampled fits)
+  std::vector<PlaneMoments> moments_;            ///< sampled fits: the exact plane
+  std::vector<std::size_t> count_;
+  std::vector<double> weight_;
+  std::vector<double> own_cost_; ///< each node's merge cost
   std::vector<std::vector<Neighbour>> adjacency_;
   std::vector<bool> alive_;
-  std::vector<std::vector<PointIndex>> scratch_;
+  std::vector<Scratch> scratch_;
   std::priority_queue<QueuedArc, std::vector<QueuedArc>, Later> queue_;
 };
 } // namespace

@@ -12,6 +12,18 @@ namespace hps {
 
 struct ClusteringOptions
 {
+  /// Algorithm 1 exactly as printed: every arc of a new node re-keyed at once with fits on
+  /// all of the union's points. The oracle of the fast default; O(N^2) on smooth surfaces,
+  /// where one cluster absorbs its neighbours one at a time.
+  static ClusteringOptions
+  reference()
+  {
+    ClusteringOptions o;
+    o.lazy_updates = false;
+    o.sample_size = 0;
+    return o;
+  }
+
   /// Primitive types that compete for Cost(e).
   PrimitiveMask primitives = kAllPrimitives;
   /// RMS residual (length units) below which a union counts as perfectly explained (cost 0).
@@ -22,7 +34,20 @@ struct ClusteringOptions
   double cost_floor_rms = 0;
   /// The input's bounding-box diagonal, for ClusterTree::relativeRms(); 0: computed here.
   double bbox_diagonal = 0;
-  /// OpenMP threads for evaluating the arcs of a new node; <= 0: omp_get_max_threads().
+  /// Re-key the arcs of a new node lazily: each is queued with a lower bound of its cost
+  /// (the largest of the keys its parent arcs had and of the merge costs of its two ends;
+  /// a superset's best residual is never below a subset's), and its true cost is computed
+  /// only when it reaches the top; if that is no longer the least, it goes back in. With
+  /// exact least-squares fits the merge order is Algorithm 1's; the closed-form fits of
+  /// section 4 are close to, not exactly, least squares, so it can differ slightly.
+  bool lazy_updates = true;
+  /// Fit the sphere, cylinder, cone and torus of a union on a bottom-k sample of at most
+  /// this many of its points (cluster_statistics.h), scaling the sample's residual by the
+  /// weight ratio; the plane is always exact, from moments. 0: fit every point, as printed.
+  /// Unions of up to sample_size points are exact either way.
+  std::size_t sample_size = 48;
+  /// OpenMP threads for evaluating the arcs of a new node (eager updates only);
+  /// <= 0: omp_get_max_threads().
   int threads = 0;
   /// Called now and then with (merges done, merges in all); may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
@@ -33,7 +58,8 @@ struct ClusteringOptions
 /// Every arc of U is keyed by Cost(e) = min over the enabled types of the weighted sum of
 /// squared residuals of the union's best fit (section 3.1, fits of section 4). The cheapest
 /// arc is contracted, duplicate arcs at the new node are merged, and the costs of all arcs
-/// incident to it are recomputed, exactly as printed. When U has several connected
+/// incident to it are recomputed (ClusteringOptions::reference(): exactly as printed; the
+/// default: lazily and on samples, see the options). When U has several connected
 /// components, the arcs of their Euclidean minimum spanning tree (componentBridges()) are
 /// added and contracted after every arc of U (section 5), so there is one root.
 ///

@@ -1,0 +1,153 @@
+// Segmentation quality on the generator's labelled models: mIoU (Hungarian) and type
+// accuracy per model, for a choice of cut and noise. The figures of docs/SEGMENTATION.md
+// come from this tool.
+//
+//   hps_eval_generator [--models a,b,...] [--points N] [--noise S] [--uneven D] [--seed K]
+//                      [--cut first|skip|count] [--epsilon E] [--k-normals K] [--exact-normals]
+//                      [--csv FILE]
+#include <pcl_hierarchical_seg/core/segmentation_metrics.h>
+#include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/generator/generator.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+std::vector<std::string>
+split(const std::string& s)
+{
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty())
+      out.push_back(item);
+  return out;
+}
+
+struct Args
+{
+  std::vector<std::string> models;
+  hps::generator::GeneratorOptions gen;
+  hps::SegmentationParameters params;
+  bool exact_normals = false;
+  std::string csv;
+};
+
+Args
+parse(int argc, char** argv)
+{
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc)
+        throw std::invalid_argument(k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--models")
+      a.models = split(value());
+    else if (k == "--points")
+      a.gen.points = std::stoul(value());
+    else if (k == "--noise")
+      a.gen.noise = std::stod(value());
+    else if (k == "--uneven")
+      a.gen.uneven_density = std::stod(value());
+    else if (k == "--seed")
+      a.gen.seed = std::stoull(value());
+    else if (k == "--epsilon")
+      a.params.epsilon = std::stod(value());
+    else if (k == "--k-normals")
+      a.params.k_normals = std::stoul(value());
+    else if (k == "--exact-normals")
+      a.exact_normals = true;
+    else if (k == "--reference") {
+      a.params.lazy_updates = false;
+      a.params.sample_size = 0;
+    } else if (k == "--sample")
+      a.params.sample_size = std::stoul(value());
+    else if (k == "--eager")
+      a.params.lazy_updates = false;
+    else if (k == "--no-refine")
+      a.params.refine = false;
+    else if (k == "--csv")
+      a.csv = value();
+    else if (k == "--cut") {
+      const std::string c = value();
+      if (c == "first")
+        a.params.cut = hps::CutMethod::StopAtFirstViolation;
+      else if (c == "skip")
+        a.params.cut = hps::CutMethod::SkipViolatingMerges;
+      else
+        throw std::invalid_argument("unknown cut " + c);
+    } else
+      throw std::invalid_argument("unknown option " + k);
+  }
+  if (a.models.empty())
+    for (const auto& m : hps::generator::listModels())
+      a.models.push_back(m.name);
+  return a;
+}
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  try {
+    const Args args = parse(argc, argv);
+    std::ofstream csv;
+    if (!args.csv.empty()) {
+      csv.open(args.csv);
+      csv << "model,points,noise,segments_true,segments_found,miou,type_accuracy,seconds\n";
+    }
+    std::printf("%-22s %7s %5s %5s %7s %7s %7s\n", "model", "points", "true", "found", "mIoU",
+                "type", "sec");
+    double sum_iou = 0, sum_type = 0;
+    for (const std::string& name : args.models) {
+      const hps::generator::GeneratedModel model =
+          hps::generator::generateModel(name, args.gen);
+      const auto t0 = std::chrono::steady_clock::now();
+      const hps::PipelineResult r =
+          hps::runSegmentationPipeline(model.points.positions, args.params,
+                                       args.exact_normals ? &model.points.normals : nullptr);
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::vector<hps::PrimitiveType> true_types;
+      for (const auto& p : model.patches)
+        true_types.push_back(p.type);
+      std::vector<hps::PrimitiveType> found_types;
+      for (const auto& s : r.segmentation.segments)
+        found_types.push_back(s.fit.ok() ? s.fit.type() : hps::PrimitiveType::Plane);
+      if (std::getenv("HPS_EVAL_DEBUG"))
+        for (std::size_t s = 0; s < found_types.size(); ++s)
+          std::fprintf(stderr, "  segment %zu: %zu points, %s\n", s,
+                       r.segmentation.segments[s].points.size(), hps::toString(found_types[s]));
+      const auto truth = hps::segmentsFromLabels(model.labels, true_types);
+      const auto found = hps::segmentsFromLabels(r.segmentation.labels, found_types);
+      const hps::SegmentationScore score =
+          hps::scoreSegmentation(truth, found, model.labels.size());
+      std::printf("%-22s %7zu %5zu %5zu %7.3f %7.3f %7.2f\n", name.c_str(), model.labels.size(),
+                  truth.size(), found.size(), score.mean_iou, score.type_accuracy, sec);
+      if (csv)
+        csv << name << ',' << model.labels.size() << ',' << args.gen.noise << ','
+            << truth.size() << ',' << found.size() << ',' << score.mean_iou << ','
+            << score.type_accuracy << ',' << sec << '\n';
+      sum_iou += score.mean_iou;
+      sum_type += score.type_accuracy;
+    }
+    const double n = static_cast<double>(args.models.size());
+    std::printf("%-22s %7s %5s %5s %7.3f %7.3f\n", "MEAN", "", "", "", sum_iou / n,
+                sum_type / n);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hps_eval_generator: %s\n", e.what());
+    return 1;
+  }
+}

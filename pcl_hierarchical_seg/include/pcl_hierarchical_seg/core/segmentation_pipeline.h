@@ -1,0 +1,131 @@
+#pragma once
+/// \file segmentation_pipeline.h
+/// \brief The whole method on Eigen data: per-point geometry, Algorithm 1, the cut, Algorithm
+/// 2 and the segments' primitives. The PCL class (hierarchical_primitive_segmentation.h) runs
+/// the same stages with PCL's search for the k-NN table.
+
+#include <pcl_hierarchical_seg/core/boundary_refinement.h>
+#include <pcl_hierarchical_seg/core/cluster_tree.h>
+#include <pcl_hierarchical_seg/core/curvature_estimation.h>
+#include <pcl_hierarchical_seg/core/hierarchical_clustering.h>
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
+#include <pcl_hierarchical_seg/core/normal_estimation.h>
+#include <pcl_hierarchical_seg/core/normalised_frame.h>
+#include <pcl_hierarchical_seg/core/segmentation.h>
+#include <pcl_hierarchical_seg/core/tree_cut.h>
+
+#include <functional>
+#include <string>
+
+namespace hps {
+
+/// How a segmentation is read off the tree.
+enum class CutMethod
+{
+  /// Paper, literal: stop before the first merge whose relative RMS exceeds epsilon.
+  StopAtFirstViolation,
+  /// Paper, second reading: skip violating merges and keep going (PAPER_NOTES).
+  SkipViolatingMerges,
+  /// A given number of segments (the paper's first option in section 3.2).
+  SegmentCount,
+};
+
+const char*
+toString(CutMethod method);
+
+/// Every parameter of the method, with the paper's defaults where it has one.
+struct SegmentationParameters
+{
+  // Per-point geometry (section 2.1).
+  std::size_t k_graph = 10;   ///< neighbours for the connectivity graph U
+  std::size_t k_normals = 20; ///< neighbours for normals and curvatures (20 clean, 40 noisy)
+  NormalWeighting normal_weighting = NormalWeighting::GaussianPerPoint;
+  bool splat_weights = false; ///< weight points by splat area, for uneven sampling (section 4)
+
+  // Algorithm 1.
+  PrimitiveMask primitives = kAllPrimitives;
+  /// Unions whose RMS residual is below this fraction of the diagonal cost 0 (ties).
+  double cost_floor = 1e-5;
+  /// Lazy re-keying and sampled fits (ClusteringOptions); false/0 for the reference
+  /// Algorithm 1 as printed.
+  bool lazy_updates = true;
+  std::size_t sample_size = 48;
+
+  // The cut (section 3.2).
+  CutMethod cut = CutMethod::StopAtFirstViolation;
+  double epsilon = 0.01;         ///< relative RMS threshold of the two epsilon cuts
+  std::size_t segment_count = 0; ///< for CutMethod::SegmentCount
+
+  // Algorithm 2 and the reported primitives.
+  bool refine = true;
+  int refinement_rounds = 4;
+  bool geometric_polish = true; ///< Levenberg-Marquardt on each segment's primitive
+
+  int threads = 0; ///< <= 0: all cores
+};
+
+/// Wall-clock seconds of each stage.
+struct StageTimings
+{
+  double knn = 0, normals = 0, orientation = 0, curvatures = 0, weights = 0, clustering = 0,
+         cut = 0, refinement = 0, fitting = 0;
+  double
+  total() const
+  {
+    return knn + normals + orientation + curvatures + weights + clustering + cut + refinement +
+           fitting;
+  }
+};
+
+/// The per-point geometry of a cloud, in the normalised frame.
+struct PointGeometry
+{
+  NormalisedFrame frame;
+  PointData data;                      ///< positions, oriented normals, curvatures, weights
+  std::vector<double> plane_residuals; ///< local plane RMS per point (frame units)
+  NeighbourGraph graph;                ///< U
+  /// Median local plane residual: the noise level of the cloud, relative to the diagonal.
+  double noise_level = 0;
+};
+
+/// Computes normals (unless `input_normals` are given: then they are used as they are),
+/// orients them, and computes curvatures, weights and U from a k-NN table of the framed
+/// positions. `framed_positions` must already be in `frame`.
+/// \throws std::invalid_argument on bad parameters or too few points.
+PointGeometry
+computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
+                     const NormalisedFrame& frame, const KnnTable& table,
+                     const SegmentationParameters& params,
+                     const std::vector<Eigen::Vector3d>* input_normals = nullptr,
+                     StageTimings* timings = nullptr);
+
+/// Algorithm 1 on the geometry with the parameters' primitives and floor.
+ClusterTree
+clusterPoints(const PointGeometry& geometry, const SegmentationParameters& params,
+              const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// Cut, refinement and final fits. Segment primitives stay in the frame (see
+/// NormalisedFrame::toInput).
+Segmentation
+segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
+            const SegmentationParameters& params, StageTimings* timings = nullptr);
+
+/// Everything, with the core's own k-NN search (an R-tree): for tests, tools and users
+/// without PCL. Input positions in any frame; the result's primitives are in the input frame.
+struct PipelineResult
+{
+  PointGeometry geometry;
+  ClusterTree tree;
+  Segmentation segmentation; ///< primitives in the input frame
+  StageTimings timings;
+};
+PipelineResult
+runSegmentationPipeline(const std::vector<Eigen::Vector3d>& input_positions,
+                        const SegmentationParameters& params,
+                        const std::vector<Eigen::Vector3d>* input_normals = nullptr);
+
+/// Checks the parameters; throws std::invalid_argument naming the first bad one.
+void
+validateParameters(const SegmentationParameters& params);
+
+} // namespace hps

@@ -1,0 +1,86 @@
+#include <pcl_hierarchical_seg/core/cluster_statistics.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+
+namespace hps {
+
+std::uint64_t
+sampleRank(PointIndex index)
+{
+  std::uint64_t z = static_cast<std::uint64_t>(index) + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+PlaneMoments
+PlaneMoments::ofPoint(const Eigen::Vector3d& p, double w)
+{
+  PlaneMoments m;
+  m.weight = w;
+  m.reference = p;
+  return m;
+}
+
+PlaneMoments
+PlaneMoments::merged(const PlaneMoments& o) const
+{
+  // Shift the other's moments to this reference: with t = o.reference - reference,
+  // sum w (p - r)(p - r)^T = S2 + S1 t^T + t S1^T + W t t^T. t is about the clusters' size,
+  // so nothing cancels.
+  const Eigen::Vector3d t = o.reference - reference;
+  PlaneMoments m = *this;
+  m.weight += o.weight;
+  m.first += o.first + o.weight * t;
+  m.second += o.second + o.first * t.transpose() + t * o.first.transpose() +
+              o.weight * t * t.transpose();
+  return m;
+}
+
+double
+PlaneMoments::planeResidual() const
+{
+  if (!(weight > 0))
+    return 0;
+  const Eigen::Matrix3d cov = second - first * first.transpose() / weight;
+  // Closed form: only the least eigenvalue is needed, and its absolute error (~1e-16 of the
+  // largest) is far below any cost floor.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov, Eigen::EigenvaluesOnly);
+  return std::max(0.0, eig.eigenvalues()(0));
+}
+
+Plane
+PlaneMoments::plane(const Eigen::Vector3d& normal_hint) const
+{
+  Plane out;
+  if (!(weight > 0))
+    return out;
+  const Eigen::Vector3d mean = first / weight;
+  const Eigen::Matrix3d cov = second - first * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
+  if (n.dot(normal_hint) < 0)
+    n = -n;
+  out.normal = n;
+  out.d = -n.dot(reference + mean);
+  return out;
+}
+
+void
+mergeSamples(const std::vector<PointIndex>& a, const std::vector<PointIndex>& b,
+             std::size_t capacity, std::vector<PointIndex>& out)
+{
+  out.clear();
+  std::size_t i = 0, j = 0;
+  while (out.size() < capacity && (i < a.size() || j < b.size())) {
+    if (j == b.size() || (i < a.size() && sampleRank(a[i]) < sampleRank(b[j])))
+      out.push_back(a[i++]);
+    else
+      out.push_back(b[j++]);
+  }
+}
+
+} // namespace hps
