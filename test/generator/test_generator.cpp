@@ -48,11 +48,11 @@ sameCloud(const GeneratedModel& a, const GeneratedModel& b)
   return true;
 }
 
-class EveryModel : public ::testing::TestWithParam<std::string>
+class GeneratorEveryModel : public ::testing::TestWithParam<std::string>
 {
 };
 
-TEST_P(EveryModel, PointsLieOnTheirPrimitivesWithTrueNormals)
+TEST_P(GeneratorEveryModel, PointsLieOnTheirPrimitivesWithTrueNormals)
 {
   const GeneratedModel m = generateModel(GetParam(), withPoints(20000));
   ASSERT_EQ(m.points.size(), 20000u);
@@ -71,7 +71,7 @@ TEST_P(EveryModel, PointsLieOnTheirPrimitivesWithTrueNormals)
   }
 }
 
-TEST_P(EveryModel, LabelsAreContiguousAndEveryPatchIsSampled)
+TEST_P(GeneratorEveryModel, LabelsAreContiguousAndEveryPatchIsSampled)
 {
   const GeneratedModel m = generateModel(GetParam(), withPoints(20000));
   std::vector<std::size_t> counts(m.patches.size());
@@ -90,7 +90,7 @@ TEST_P(EveryModel, LabelsAreContiguousAndEveryPatchIsSampled)
   }
 }
 
-TEST_P(EveryModel, PointsAreSplitInProportionToArea)
+TEST_P(GeneratorEveryModel, PointsAreSplitInProportionToArea)
 {
   // Largest remainder: within one point of N * area / total area.
   const std::size_t n = 12345;
@@ -102,7 +102,7 @@ TEST_P(EveryModel, PointsAreSplitInProportionToArea)
     EXPECT_NEAR(double(p.n_points), n * p.area / total, 1.0) << p.role;
 }
 
-TEST_P(EveryModel, CurvaturesMatchTheBendingOfNeighbouringPoints)
+TEST_P(GeneratorEveryModel, CurvaturesMatchTheBendingOfNeighbouringPoints)
 {
   // For two nearby points p, q of one patch, -2 n_p . (q - p) / |q - p|^2 is the curvature of
   // the surface along the chord (exact on circles), which lies between the principal
@@ -140,7 +140,7 @@ TEST_P(EveryModel, CurvaturesMatchTheBendingOfNeighbouringPoints)
   EXPECT_GT(checked, 100u);
 }
 
-TEST_P(EveryModel, SameSeedSameCloudOtherSeedOtherCloud)
+TEST_P(GeneratorEveryModel, SameSeedSameCloudOtherSeedOtherCloud)
 {
   GeneratorOptions o = withPoints(3000, 7);
   o.noise = 0.002;
@@ -154,7 +154,7 @@ TEST_P(EveryModel, SameSeedSameCloudOtherSeedOtherCloud)
   EXPECT_FALSE(sameCloud(a, c));
 }
 
-TEST_P(EveryModel, UnevenDensityKeepsTheCountAndTheSurface)
+TEST_P(GeneratorEveryModel, UnevenDensityKeepsTheCountAndTheSurface)
 {
   GeneratorOptions o = withPoints(5000);
   o.uneven_density = 1;
@@ -169,7 +169,7 @@ TEST_P(EveryModel, UnevenDensityKeepsTheCountAndTheSurface)
               1e-9 * m.bbox_diagonal);
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, EveryModel, ::testing::ValuesIn(allModelNames()),
+INSTANTIATE_TEST_SUITE_P(Catalogue, GeneratorEveryModel, ::testing::ValuesIn(allModelNames()),
                          [](const auto& info) { return info.param; });
 
 TEST(Generator, ListsAtLeastTheDocumentedModels)

@@ -60,11 +60,11 @@ samplePatches(const ModelDefinition& def, std::size_t per_patch, std::uint64_t s
   return out;
 }
 
-class ClosedModel : public ::testing::TestWithParam<std::string>
+class GeneratorClosedModel : public ::testing::TestWithParam<std::string>
 {
 };
 
-TEST_P(ClosedModel, NormalsPointOutOfTheSolid)
+TEST_P(GeneratorClosedModel, NormalsPointOutOfTheSolid)
 {
   const ModelDefinition def = defineModel(GetParam());
   const double eps = 1e-8 * localBounds(def).diagonal().norm();
@@ -77,7 +77,7 @@ TEST_P(ClosedModel, NormalsPointOutOfTheSolid)
   }
 }
 
-TEST_P(ClosedModel, EveryBoundaryPointOfTheSolidIsOnAPatch)
+TEST_P(GeneratorClosedModel, EveryBoundaryPointOfTheSolidIsOnAPatch)
 {
   // Short random segments that cross the solid's boundary, bisected down to the crossing:
   // the crossings sample the whole boundary (in proportion to its projected area), so a
@@ -116,7 +116,7 @@ TEST_P(ClosedModel, EveryBoundaryPointOfTheSolidIsOnAPatch)
     EXPECT_GT(hits[k], 0u) << def.patches[k].role << " is never crossed";
 }
 
-TEST_P(ClosedModel, PatchesDoNotOverlap)
+TEST_P(GeneratorClosedModel, PatchesDoNotOverlap)
 {
   const ModelDefinition def = defineModel(GetParam());
   const double tol = 1e-9 * localBounds(def).diagonal().norm();
@@ -129,7 +129,7 @@ TEST_P(ClosedModel, PatchesDoNotOverlap)
     }
 }
 
-TEST_P(ClosedModel, AreasAndNormalsSatisfyTheDivergenceTheorem)
+TEST_P(GeneratorClosedModel, AreasAndNormalsSatisfyTheDivergenceTheorem)
 {
   // For a closed surface, the integral of n dA is 0 and the integral of (p - c) . n dA / 3 is
   // the volume, for any c. Estimated from each patch's samples and its exact area, against
@@ -184,7 +184,7 @@ TEST_P(ClosedModel, AreasAndNormalsSatisfyTheDivergenceTheorem)
   EXPECT_LT(5 * std::sqrt(volume_var + mc_var), 0.05 * mc_volume);
 }
 
-TEST_P(ClosedModel, EveryPatchHoldsAtLeastThreePermilleOfTheArea)
+TEST_P(GeneratorClosedModel, EveryPatchHoldsAtLeastThreePermilleOfTheArea)
 {
   const ModelDefinition def = defineModel(GetParam());
   double total = 0;
@@ -194,14 +194,15 @@ TEST_P(ClosedModel, EveryPatchHoldsAtLeastThreePermilleOfTheArea)
     EXPECT_GE(patchArea(p.geometry) / total, 0.003) << p.role;
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, ClosedModel, ::testing::ValuesIn(closedModelNames()),
+INSTANTIATE_TEST_SUITE_P(Catalogue, GeneratorClosedModel,
+                         ::testing::ValuesIn(closedModelNames()),
                          [](const auto& info) { return info.param; });
 
-class AnyModel : public ::testing::TestWithParam<std::string>
+class GeneratorAnyModel : public ::testing::TestWithParam<std::string>
 {
 };
 
-TEST_P(AnyModel, PlanarFacesHaveTheAreaTheyClaim)
+TEST_P(GeneratorAnyModel, PlanarFacesHaveTheAreaTheyClaim)
 {
   // Monte Carlo in the outer bounds: holes outside the outer shape or overlapping one another
   // would make the exact area (outer minus holes) wrong.
@@ -224,7 +225,7 @@ TEST_P(AnyModel, PlanarFacesHaveTheAreaTheyClaim)
   }
 }
 
-TEST_P(AnyModel, PoseIsFarFromAxisAligned)
+TEST_P(GeneratorAnyModel, PoseIsFarFromAxisAligned)
 {
   // No local axis within 18 degrees of a world axis.
   const ModelDefinition def = defineModel(GetParam());
@@ -233,22 +234,22 @@ TEST_P(AnyModel, PoseIsFarFromAxisAligned)
   EXPECT_GT(def.pose.translation().norm(), 1.0);
 }
 
-TEST_P(AnyModel, PartSizeIsRealistic)
+TEST_P(GeneratorAnyModel, PartSizeIsRealistic)
 {
   const double diag = localBounds(defineModel(GetParam())).diagonal().norm();
   EXPECT_GT(diag, 20.0);
   EXPECT_LT(diag, 260.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, AnyModel, ::testing::ValuesIn(allModelNames()),
+INSTANTIATE_TEST_SUITE_P(Catalogue, GeneratorAnyModel, ::testing::ValuesIn(allModelNames()),
                          [](const auto& info) { return info.param; });
 
-TEST(ModelCatalog, UnknownNameThrows)
+TEST(GeneratorCatalog, UnknownNameThrows)
 {
   EXPECT_THROW(defineModel("cube"), std::invalid_argument);
 }
 
-TEST(ModelCatalog, PoseIsFixedPerModel)
+TEST(GeneratorCatalog, PoseIsFixedPerModel)
 {
   EXPECT_TRUE(modelPose("box").isApprox(modelPose("box"), 0));
   EXPECT_FALSE(modelPose("box").isApprox(modelPose("flange"), 1e-6));

@@ -22,11 +22,11 @@ sampleModel(const std::string& name)
   return generateModel(name, o);
 }
 
-class JsonRoundTrip : public ::testing::TestWithParam<std::string>
+class GeneratorJsonRoundTrip : public ::testing::TestWithParam<std::string>
 {
 };
 
-TEST_P(JsonRoundTrip, EveryFieldComesBackExactly)
+TEST_P(GeneratorJsonRoundTrip, EveryFieldComesBackExactly)
 {
   const GeneratedModel m = sampleModel(GetParam());
   const GeneratedModel r = patchesFromJson(patchesToJson(m));
@@ -55,12 +55,12 @@ TEST_P(JsonRoundTrip, EveryFieldComesBackExactly)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, JsonRoundTrip,
+INSTANTIATE_TEST_SUITE_P(Catalogue, GeneratorJsonRoundTrip,
                          ::testing::Values("box", "stepped_shaft", "countersunk_plate", "knob",
                                            "pipe_elbow", "cup_socket", "single_cone"),
                          [](const auto& info) { return std::string(info.param); });
 
-TEST(ModelJson, DocumentHasTheDocumentedFields)
+TEST(GeneratorJson, DocumentHasTheDocumentedFields)
 {
   const GeneratedModel m = sampleModel("flange");
   const nlohmann::json j = nlohmann::json::parse(patchesToJson(m));
@@ -101,7 +101,7 @@ TEST(ModelJson, DocumentHasTheDocumentedFields)
   }
 }
 
-TEST(ModelJson, CoefficientLayoutsFollowPcl)
+TEST(GeneratorJson, CoefficientLayoutsFollowPcl)
 {
   hps::Plane plane;
   plane.normal = Vector3d(0, 0.6, 0.8);
@@ -148,7 +148,7 @@ expectError(const std::string& text, const std::string& fragment)
   }
 }
 
-TEST(ModelJson, DamagedDocumentsAreRejectedWithTheFieldNamed)
+TEST(GeneratorJson, DamagedDocumentsAreRejectedWithTheFieldNamed)
 {
   expectError("{ not json", "does not parse");
   expectError("[]", "missing 'format'");

@@ -13,7 +13,7 @@ using Eigen::Vector3d;
 const Frame kTilted =
     Frame::withZ(Vector3d(1, 2, 3), Vector3d(0.3, -0.4, 1), Vector3d(1, 0, 0));
 
-TEST(Frame, WithZBuildsARightHandedOrthonormalFrame)
+TEST(GeneratorFrame, WithZBuildsARightHandedOrthonormalFrame)
 {
   EXPECT_TRUE((kTilted.axes.transpose() * kTilted.axes).isIdentity(1e-12));
   EXPECT_NEAR(kTilted.axes.determinant(), 1, 1e-12);
@@ -32,7 +32,7 @@ TEST(Frame, WithZBuildsARightHandedOrthonormalFrame)
                                   Vector3d::UnitZ()));
 }
 
-TEST(PartBuilder, PrismFacesPointOutward)
+TEST(GeneratorPartBuilder, PrismFacesPointOutward)
 {
   // A non-convex L profile: every side face's normal must point out of the polygon.
   const Polygon2d profile{ { Vector2d(0, 0), Vector2d(4, 0), Vector2d(4, 1), Vector2d(1, 1),
@@ -65,7 +65,7 @@ TEST(PartBuilder, PrismFacesPointOutward)
   EXPECT_FALSE(bottom.contains(kTilted.toWorld(Vector3d(2, 2, -1)), 1e-9));
 }
 
-TEST(PartBuilder, PrismRejectsClockwiseProfilesAndMissingRoles)
+TEST(GeneratorPartBuilder, PrismRejectsClockwiseProfilesAndMissingRoles)
 {
   std::vector<SurfacePatch> patches;
   Polygon2d cw = rectangle(0, 0, 1, 1);
@@ -76,7 +76,7 @@ TEST(PartBuilder, PrismRejectsClockwiseProfilesAndMissingRoles)
                std::logic_error);
 }
 
-TEST(PartBuilder, HolesAndSlotsAreCutWhereTheirAxesPierceTheFace)
+TEST(GeneratorPartBuilder, HolesAndSlotsAreCutWhereTheirAxesPierceTheFace)
 {
   SurfacePatch face = planarFace(kTilted, Region2d{ rectangle(-5, -5, 5, 5), {} }, "face");
   const Vector3d axis_point = kTilted.toWorld(Vector3d(2, 1, -7)); // below the face
@@ -96,7 +96,7 @@ TEST(PartBuilder, HolesAndSlotsAreCutWhereTheirAxesPierceTheFace)
                std::logic_error);
 }
 
-TEST(PartBuilder, RingFacesFaceTheWayTheySay)
+TEST(GeneratorPartBuilder, RingFacesFaceTheWayTheySay)
 {
   const SurfacePatch up = ringFace(kTilted, 2, 1, 3, true, "up");
   const SurfacePatch down = ringFace(kTilted, 2, 0, 3, false, "down");
@@ -110,7 +110,7 @@ TEST(PartBuilder, RingFacesFaceTheWayTheySay)
   EXPECT_TRUE((d.frame.axes.transpose() * d.frame.axes).isIdentity(1e-12));
 }
 
-TEST(PartBuilder, SolidPredicates)
+TEST(GeneratorPartBuilder, SolidPredicates)
 {
   EXPECT_DOUBLE_EQ(axialRadius(Vector3d(3, 4, 9)), 5);
   EXPECT_NEAR(distanceToLine(Vector3d(1, 1, 5), Vector3d::Zero(), Vector3d::UnitZ()),

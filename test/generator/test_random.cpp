@@ -10,7 +10,7 @@
 namespace {
 using namespace hps::generator;
 
-TEST(Random, SameSeedSameStream)
+TEST(GeneratorRandom, SameSeedSameStream)
 {
   Random a(42), b(42), c(43);
   bool differs = false;
@@ -22,7 +22,7 @@ TEST(Random, SameSeedSameStream)
   EXPECT_TRUE(differs);
 }
 
-TEST(Random, KnownFirstValues)
+TEST(GeneratorRandom, KnownFirstValues)
 {
   // Pins the conversion: mt19937_64 (fully specified by the standard) >> 11, times 2^-53.
   std::mt19937_64 reference(5489u);
@@ -30,7 +30,7 @@ TEST(Random, KnownFirstValues)
   EXPECT_EQ(r.uniform(), double(reference() >> 11) * 0x1.0p-53);
 }
 
-TEST(Random, UniformAndNormalMoments)
+TEST(GeneratorRandom, UniformAndNormalMoments)
 {
   Random r(1);
   constexpr int n = 200000;
@@ -51,7 +51,7 @@ TEST(Random, UniformAndNormalMoments)
   EXPECT_NEAR(sn2 / n, 1, 0.01);
 }
 
-TEST(Random, BelowCoversItsRange)
+TEST(GeneratorRandom, BelowCoversItsRange)
 {
   Random r(2);
   std::set<std::size_t> seen;
@@ -64,7 +64,7 @@ TEST(Random, BelowCoversItsRange)
   EXPECT_EQ(r.below(1), 0u);
 }
 
-TEST(Random, MixedSeedsGiveDistinctStreams)
+TEST(GeneratorRandom, MixedSeedsGiveDistinctStreams)
 {
   std::set<std::uint64_t> seeds;
   for (std::uint64_t seed = 0; seed < 10; ++seed)

@@ -25,7 +25,7 @@ monteCarloArea(const Region2d& r, int n, std::uint64_t seed)
   return (b(2) - b(0)) * (b(3) - b(1)) * in / n;
 }
 
-TEST(Region2d, ShapeAreas)
+TEST(GeneratorRegion2d, ShapeAreas)
 {
   EXPECT_NEAR(shapeArea(Circle2d{ Vector2d(1, 2), 3 }), 9 * kPi, 1e-12);
   EXPECT_NEAR(shapeArea(kLShape), 6, 1e-12);
@@ -36,7 +36,7 @@ TEST(Region2d, ShapeAreas)
   EXPECT_NEAR(shapeArea(rectangle(-1, -2, 3, 1)), 12, 1e-12);
 }
 
-TEST(Region2d, AreaOfARegionWithHolesMatchesMonteCarlo)
+TEST(GeneratorRegion2d, AreaOfARegionWithHolesMatchesMonteCarlo)
 {
   const Region2d r{ rectangle(-10, -5, 10, 5),
                     { Circle2d{ Vector2d(-6, 0), 2 },
@@ -46,7 +46,7 @@ TEST(Region2d, AreaOfARegionWithHolesMatchesMonteCarlo)
   EXPECT_NEAR(monteCarloArea(r, 400000, 1), r.area(), 0.01 * r.area());
 }
 
-TEST(Region2d, SignedDistances)
+TEST(GeneratorRegion2d, SignedDistances)
 {
   EXPECT_NEAR(signedDistance(Circle2d{ Vector2d::Zero(), 2 }, Vector2d(3, 0)), 1, 1e-12);
   EXPECT_NEAR(signedDistance(Circle2d{ Vector2d::Zero(), 2 }, Vector2d(0.5, 0)), -1.5, 1e-12);
@@ -60,7 +60,7 @@ TEST(Region2d, SignedDistances)
               1, 1e-12);
 }
 
-TEST(Region2d, ContainsAllowsTheToleranceAcrossEitherBoundary)
+TEST(GeneratorRegion2d, ContainsAllowsTheToleranceAcrossEitherBoundary)
 {
   const Region2d annulus{ Circle2d{ Vector2d::Zero(), 2 },
                           { Circle2d{ Vector2d::Zero(), 1 } } };
@@ -72,7 +72,7 @@ TEST(Region2d, ContainsAllowsTheToleranceAcrossEitherBoundary)
   EXPECT_NEAR(annulus.area(), 3 * kPi, 1e-12);
 }
 
-TEST(Region2d, SamplesAreUniformAndInside)
+TEST(GeneratorRegion2d, SamplesAreUniformAndInside)
 {
   const Region2d r{ kLShape, { Circle2d{ Vector2d(0.5, 2.2), 0.3 } } };
   Random random(7);
@@ -87,14 +87,14 @@ TEST(Region2d, SamplesAreUniformAndInside)
   EXPECT_NEAR(in_foot, kSamples * p, 5 * std::sqrt(kSamples * p * (1 - p)));
 }
 
-TEST(Region2d, SamplingARegionWithNoAreaThrows)
+TEST(GeneratorRegion2d, SamplingARegionWithNoAreaThrows)
 {
   const Region2d none{ Circle2d{ Vector2d::Zero(), 1 }, { Circle2d{ Vector2d::Zero(), 1.5 } } };
   Random random(1);
   EXPECT_THROW(none.sample(random), std::logic_error);
 }
 
-TEST(Region2d, PointInPolygon)
+TEST(GeneratorRegion2d, PointInPolygon)
 {
   EXPECT_TRUE(insidePolygon(kLShape, Vector2d(0.5, 2.5)));
   EXPECT_TRUE(insidePolygon(kLShape, Vector2d(3.5, 0.5)));

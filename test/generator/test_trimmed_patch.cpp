@@ -31,6 +31,13 @@ struct Case
   std::function<Vector2d(const Vector3d&)> params;
 };
 
+/// gtest prints the case by its name, not as bytes.
+void
+PrintTo(const Case& c, std::ostream* os)
+{
+  *os << c.name;
+}
+
 double
 wrapTo(double angle, double start)
 {
@@ -155,11 +162,11 @@ triangulatedArea(const Case& c, double s0, double s1, double t0, double t1, int 
   return area;
 }
 
-class CurvedPatch : public ::testing::TestWithParam<Case>
+class GeneratorCurvedPatch : public ::testing::TestWithParam<Case>
 {
 };
 
-TEST_P(CurvedPatch, AreaMatchesATriangulation)
+TEST_P(GeneratorCurvedPatch, AreaMatchesATriangulation)
 {
   const Case& c = GetParam();
   EXPECT_NO_THROW(validatePatch(c.patch));
@@ -171,7 +178,7 @@ TEST_P(CurvedPatch, AreaMatchesATriangulation)
       EXPECT_TRUE(patchContains(c.patch, c.at(s, t), 1e-9)) << s << " " << t;
 }
 
-TEST_P(CurvedPatch, SamplesAreAreaUniform)
+TEST_P(GeneratorCurvedPatch, SamplesAreAreaUniform)
 {
   const Case& c = GetParam();
   constexpr int kSamples = 40000, kCells = 4;
@@ -195,7 +202,7 @@ TEST_P(CurvedPatch, SamplesAreAreaUniform)
     }
 }
 
-TEST_P(CurvedPatch, SamplesLieOnTheCarrierWithOrientedNormals)
+TEST_P(GeneratorCurvedPatch, SamplesLieOnTheCarrierWithOrientedNormals)
 {
   const Case& c = GetParam();
   const hps::Primitive carrier = carrierPrimitive(c.patch);
@@ -218,7 +225,7 @@ TEST_P(CurvedPatch, SamplesLieOnTheCarrierWithOrientedNormals)
   }
 }
 
-TEST_P(CurvedPatch, TrimTestRejectsPointsBeyondTheTrim)
+TEST_P(GeneratorCurvedPatch, TrimTestRejectsPointsBeyondTheTrim)
 {
   const Case& c = GetParam();
   const hps::Primitive carrier = carrierPrimitive(c.patch);
@@ -243,7 +250,7 @@ TEST_P(CurvedPatch, TrimTestRejectsPointsBeyondTheTrim)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Types, CurvedPatch, ::testing::ValuesIn(cases()),
+INSTANTIATE_TEST_SUITE_P(Types, GeneratorCurvedPatch, ::testing::ValuesIn(cases()),
                          [](const auto& info) {
                            std::string n = info.param.name;
                            for (char& ch : n)
@@ -252,7 +259,7 @@ INSTANTIATE_TEST_SUITE_P(Types, CurvedPatch, ::testing::ValuesIn(cases()),
                            return n;
                          });
 
-TEST(PlanarFace, SamplesItsRegionWithTheFrameNormal)
+TEST(GeneratorPlanarFace, SamplesItsRegionWithTheFrameNormal)
 {
   PlanarFace f{ kTilted,
                 Region2d{ rectangle(-4, -2, 4, 2), { Circle2d{ Vector2d(1, 0), 1 } } } };
@@ -274,7 +281,7 @@ TEST(PlanarFace, SamplesItsRegionWithTheFrameNormal)
   EXPECT_FALSE(f.contains(kTilted.toWorld(Vector3d(-3, 1, 1e-3)), 1e-9)); // off the plane
 }
 
-TEST(TrimmedPatch, CurvaturesFollowTheOrientation)
+TEST(GeneratorTrimmedPatch, CurvaturesFollowTheOrientation)
 {
   Random random(5);
   CylinderBand shaft;
@@ -298,7 +305,7 @@ TEST(TrimmedPatch, CurvaturesFollowTheOrientation)
   EXPECT_TRUE(t.sample(random).curvatures.isApprox(Vector2d(-0.5, 1), 1e-6));
 }
 
-TEST(TrimmedPatch, ConeCarrierHasItsApexWhereTheRadiusVanishes)
+TEST(GeneratorTrimmedPatch, ConeCarrierHasItsApexWhereTheRadiusVanishes)
 {
   ConeBand c;
   c.frame = kTilted;
@@ -312,7 +319,7 @@ TEST(TrimmedPatch, ConeCarrierHasItsApexWhereTheRadiusVanishes)
   EXPECT_NEAR(cone.half_angle, kPi / 4, 1e-12);
 }
 
-TEST(TrimmedPatch, MalformedPatchesAreRejected)
+TEST(GeneratorTrimmedPatch, MalformedPatchesAreRejected)
 {
   CylinderBand c;
   c.radius = 0;
@@ -341,7 +348,7 @@ TEST(TrimmedPatch, MalformedPatchesAreRejected)
   EXPECT_THROW(empty.validate(), std::logic_error);
 }
 
-TEST(TrimmedPatch, AngleRangesWrap)
+TEST(GeneratorTrimmedPatch, AngleRangesWrap)
 {
   EXPECT_TRUE(angleInRange(-3.0, 3.0, 1.0, 0)); // -3 = 3.28 - 2 pi
   EXPECT_FALSE(angleInRange(2.9, 3.0, 1.0, 0));
@@ -349,7 +356,7 @@ TEST(TrimmedPatch, AngleRangesWrap)
   EXPECT_TRUE(angleInRange(123.0, 0, kTwoPi, 0));
 }
 
-TEST(TrimmedPatch, BoundsOfACircularFaceAreExact)
+TEST(GeneratorTrimmedPatch, BoundsOfACircularFaceAreExact)
 {
   // A disc of radius 2 whose normal is tilted: its extent along each axis is 2 sqrt(1 - n_i^2).
   PlanarFace disc{ kTilted, Region2d{ Circle2d{ Vector2d::Zero(), 2 }, {} } };
