@@ -12,6 +12,7 @@
 #include <pcl/console/time.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -27,6 +28,27 @@ namespace gen = hps::generator;
 
 const gen::GeneratorOptions kDefaults;
 
+/// One option of the help text; `default_value` is printed highlighted, as PCL's tools do.
+void
+printOption(const char* option, const char* what, const std::string& default_value = "")
+{
+  print_info("    %-16s  %s", option, what);
+  if (!default_value.empty()) {
+    print_info(" (default: ");
+    print_value("%s", default_value.c_str());
+    print_info(")");
+  }
+  print_info("\n");
+}
+
+std::string
+formatNumber(double value)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 void
 printHelp(const char* program)
 {
@@ -38,36 +60,24 @@ printHelp(const char* program)
   print_info("           %s --list\n", program);
   print_info("           %s --inspect FILE.pcd\n", program);
   print_info("  where options are:\n");
-  print_info("    --model NAME      the part to generate (--list shows them)\n");
-  print_info("    --points N        number of surface points (default: ");
-  print_value("%zu", kDefaults.points);
-  print_info(")\n");
-  print_info("    --noise SIGMA     Gaussian noise sigma, a fraction of the bounding-box "
-             "diagonal (default: ");
-  print_value("%g", kDefaults.noise);
-  print_info(")\n");
-  print_info("    --outliers F      extra uniform outliers, a fraction of N (default: ");
-  print_value("%g", kDefaults.outliers);
-  print_info(")\n");
-  print_info("    --uneven D        density variation in [0, 1]: 0 uniform, 1 about 10-fold "
-             "(default: ");
-  print_value("%g", kDefaults.uneven_density);
-  print_info(")\n");
-  print_info(
-      "    --seed K          random seed; the same seed gives the same cloud (default: ");
-  print_value("%llu", static_cast<unsigned long long>(kDefaults.seed));
-  print_info(")\n");
-  print_info("    --ascii           write an ASCII PCD (default: binary)\n");
-  print_info(
-      "    -o OUT.pcd        the cloud: x y z normal_x normal_y normal_z (F 4), label (U 4),\n"
-      "                      type (U 1); outliers have label 4294967295, type 255, NaN "
-      "normals\n");
-  print_info("    --json OUT.json   the patches (default: OUT.pcd with the extension .json)\n");
-  print_info("    --list            print the models: one a line, the name first, then what it "
-             "tests\n");
-  print_info(
-      "    --inspect FILE    read a ground-truth PCD back and print its points per label\n");
-  print_info("    -h, --help        this text\n");
+  printOption("--model NAME", "the part to generate (--list shows them)");
+  printOption("--points N", "number of surface points", std::to_string(kDefaults.points));
+  printOption("--noise SIGMA", "Gaussian noise sigma, a fraction of the bounding-box diagonal",
+              formatNumber(kDefaults.noise));
+  printOption("--outliers F", "extra uniform outliers, a fraction of N",
+              formatNumber(kDefaults.outliers));
+  printOption("--uneven D", "density variation in [0, 1]: 0 uniform, 1 about 10-fold",
+              formatNumber(kDefaults.uneven_density));
+  printOption("--seed K", "random seed; the same seed gives the same cloud",
+              std::to_string(kDefaults.seed));
+  printOption("--ascii", "write an ASCII PCD", "binary");
+  printOption("-o OUT.pcd",
+              "the cloud: x y z normal_x normal_y normal_z (F 4), label (U 4), type (U 1);");
+  printOption("", "outliers have label 4294967295, type 255 and NaN normals");
+  printOption("--json OUT.json", "the patches", "OUT.pcd with the extension .json");
+  printOption("--list", "print the models: one a line, the name first, then what it tests");
+  printOption("--inspect FILE", "read a ground-truth PCD back and print its points per label");
+  printOption("-h, --help", "this text");
 }
 
 /// A one-line error, as PCL's tools print them; returns the exit status.

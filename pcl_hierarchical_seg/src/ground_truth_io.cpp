@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <stdexcept>
 
 namespace hps {
@@ -25,29 +26,14 @@ constexpr RequiredField kFields[] = {
   { "label", pcl::PCLPointField::UINT32 },     { "type", pcl::PCLPointField::UINT8 },
 };
 
-const char*
+/// "F 4", "U 1", ...: a field's type as the PCD header writes it (TYPE and SIZE).
+std::string
 datatypeName(std::uint8_t datatype)
 {
-  switch (datatype) {
-  case pcl::PCLPointField::INT8:
-    return "I 1";
-  case pcl::PCLPointField::UINT8:
-    return "U 1";
-  case pcl::PCLPointField::INT16:
-    return "I 2";
-  case pcl::PCLPointField::UINT16:
-    return "U 2";
-  case pcl::PCLPointField::INT32:
-    return "I 4";
-  case pcl::PCLPointField::UINT32:
-    return "U 4";
-  case pcl::PCLPointField::FLOAT32:
-    return "F 4";
-  case pcl::PCLPointField::FLOAT64:
-    return "F 8";
-  default:
-    return "an unknown type";
-  }
+  // Indexed by pcl::PCLPointField::PointFieldTypes: INT8 = 1 .. FLOAT64 = 8.
+  static const char* const kNames[] = { "?",   "I 1", "U 1", "I 2", "U 2",
+                                        "I 4", "U 4", "F 4", "F 8" };
+  return datatype < std::size(kNames) ? kNames[datatype] : "an unknown type";
 }
 
 [[noreturn]] void

@@ -220,7 +220,8 @@ TEST_P(GeneratorAnyModel, PlanarFacesHaveTheAreaTheyClaim)
           Eigen::Vector2d(random.uniform(b(0), b(2)), random.uniform(b(1), b(3))));
     const double rect = (b(2) - b(0)) * (b(3) - b(1));
     const double f = double(in) / kSamples;
-    EXPECT_NEAR(rect * f, face->area(), 5 * rect * std::sqrt(f * (1 - f) / kSamples) + 1e-9)
+    EXPECT_NEAR(rect * f, face->region.area(),
+                5 * rect * std::sqrt(f * (1 - f) / kSamples) + 1e-9)
         << patch.role;
   }
 }

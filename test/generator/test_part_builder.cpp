@@ -44,7 +44,7 @@ TEST(GeneratorPartBuilder, PrismFacesPointOutward)
   ASSERT_EQ(patches.size(), 8u);
   double area = 0;
   for (std::size_t i = 0; i < 8; ++i)
-    area += std::get<PlanarFace>(patches[i].geometry).area();
+    area += patchArea(patches[i].geometry);
   for (std::size_t i = 0; i < 6; ++i) {
     // The middle of side i; just outside it along its normal is outside the profile.
     const auto& face = std::get<PlanarFace>(patches[i].geometry);
@@ -61,8 +61,8 @@ TEST(GeneratorPartBuilder, PrismFacesPointOutward)
   EXPECT_NEAR(area, 14 * 3 + 2 * 6, 1e-9);
   // The mirrored bottom cap still covers the profile.
   const auto& bottom = std::get<PlanarFace>(patches[6].geometry);
-  EXPECT_TRUE(bottom.contains(kTilted.toWorld(Vector3d(0.5, 2.5, -1)), 1e-9));
-  EXPECT_FALSE(bottom.contains(kTilted.toWorld(Vector3d(2, 2, -1)), 1e-9));
+  EXPECT_TRUE(patchContains(bottom, kTilted.toWorld(Vector3d(0.5, 2.5, -1)), 1e-9));
+  EXPECT_FALSE(patchContains(bottom, kTilted.toWorld(Vector3d(2, 2, -1)), 1e-9));
 }
 
 TEST(GeneratorPartBuilder, PrismRejectsClockwiseProfilesAndMissingRoles)
@@ -84,10 +84,10 @@ TEST(GeneratorPartBuilder, HolesAndSlotsAreCutWhereTheirAxesPierceTheFace)
   cutSlot(face, kTilted.toWorld(Vector3d(-3, -3, 4)), kTilted.toWorld(Vector3d(-1, -3, 4)),
           -kTilted.z(), 0.5);
   const auto& f = std::get<PlanarFace>(face.geometry);
-  EXPECT_NEAR(f.area(), 100 - kPi - (0.25 * kPi + 2), 1e-9);
-  EXPECT_FALSE(f.contains(kTilted.toWorld(Vector3d(2, 1, 0)), 1e-9));
-  EXPECT_FALSE(f.contains(kTilted.toWorld(Vector3d(-2, -3, 0)), 1e-9));
-  EXPECT_TRUE(f.contains(kTilted.toWorld(Vector3d(0, 3, 0)), 1e-9));
+  EXPECT_NEAR(patchArea(f), 100 - kPi - (0.25 * kPi + 2), 1e-9);
+  EXPECT_FALSE(patchContains(f, kTilted.toWorld(Vector3d(2, 1, 0)), 1e-9));
+  EXPECT_FALSE(patchContains(f, kTilted.toWorld(Vector3d(-2, -3, 0)), 1e-9));
+  EXPECT_TRUE(patchContains(f, kTilted.toWorld(Vector3d(0, 3, 0)), 1e-9));
   // Oblique axes would cut ellipses: refused.
   EXPECT_THROW(cutCircularHole(face, axis_point, kTilted.z() + 0.1 * kTilted.x(), 1),
                std::logic_error);
@@ -105,8 +105,8 @@ TEST(GeneratorPartBuilder, RingFacesFaceTheWayTheySay)
   EXPECT_TRUE(u.frame.z().isApprox(kTilted.z()));
   EXPECT_TRUE(d.frame.z().isApprox(-kTilted.z()));
   EXPECT_TRUE(u.frame.origin.isApprox(kTilted.origin + 2 * kTilted.z()));
-  EXPECT_NEAR(u.area(), 8 * kPi, 1e-12);
-  EXPECT_NEAR(d.area(), 9 * kPi, 1e-12);
+  EXPECT_NEAR(patchArea(u), 8 * kPi, 1e-12);
+  EXPECT_NEAR(patchArea(d), 9 * kPi, 1e-12);
   EXPECT_TRUE((d.frame.axes.transpose() * d.frame.axes).isIdentity(1e-12));
 }
 

@@ -266,19 +266,19 @@ TEST(GeneratorPlanarFace, SamplesItsRegionWithTheFrameNormal)
   const hps::Primitive carrier = carrierPrimitive(f);
   ASSERT_EQ(hps::typeOf(carrier), hps::PrimitiveType::Plane);
   EXPECT_TRUE(std::get<hps::Plane>(carrier).normal.isApprox(kTilted.z()));
-  EXPECT_NEAR(f.area(), 32 - kPi, 1e-12);
+  EXPECT_NEAR(patchArea(f), 32 - kPi, 1e-12);
   Random random(4);
   for (int i = 0; i < 1000; ++i) {
-    const SurfaceSample s = f.sample(random);
+    const SurfaceSample s = samplePatch(f, random);
     EXPECT_LT(hps::distance(carrier, s.position), 1e-12);
     EXPECT_EQ(s.normal, kTilted.z());
     EXPECT_EQ(s.curvatures, Vector2d::Zero());
     const Vector3d q = kTilted.toLocal(s.position);
     EXPECT_GT((q.head<2>() - Vector2d(1, 0)).norm(), 1);
   }
-  EXPECT_FALSE(f.contains(kTilted.toWorld(Vector3d(1, 0, 0)), 1e-9)); // in the hole
-  EXPECT_TRUE(f.contains(kTilted.toWorld(Vector3d(-3, 1, 1e-10)), 1e-9));
-  EXPECT_FALSE(f.contains(kTilted.toWorld(Vector3d(-3, 1, 1e-3)), 1e-9)); // off the plane
+  EXPECT_FALSE(patchContains(f, kTilted.toWorld(Vector3d(1, 0, 0)), 1e-9)); // in the hole
+  EXPECT_TRUE(patchContains(f, kTilted.toWorld(Vector3d(-3, 1, 1e-10)), 1e-9));
+  EXPECT_FALSE(patchContains(f, kTilted.toWorld(Vector3d(-3, 1, 1e-3)), 1e-9)); // off the plane
 }
 
 TEST(GeneratorTrimmedPatch, CurvaturesFollowTheOrientation)
@@ -286,23 +286,23 @@ TEST(GeneratorTrimmedPatch, CurvaturesFollowTheOrientation)
   Random random(5);
   CylinderBand shaft;
   shaft.radius = 2;
-  EXPECT_EQ(shaft.sample(random).curvatures, Vector2d(0, 0.5));
+  EXPECT_EQ(samplePatch(shaft, random).curvatures, Vector2d(0, 0.5));
   shaft.orientation = -1;
-  EXPECT_EQ(shaft.sample(random).curvatures, Vector2d(-0.5, 0));
+  EXPECT_EQ(samplePatch(shaft, random).curvatures, Vector2d(-0.5, 0));
   SphereZone cup;
   cup.radius = 4;
   cup.orientation = -1;
-  EXPECT_EQ(cup.sample(random).curvatures, Vector2d(-0.25, -0.25));
+  EXPECT_EQ(samplePatch(cup, random).curvatures, Vector2d(-0.25, -0.25));
   // A torus on its outer equator: (1/(R + r), 1/r); on the inner equator: saddle.
   TorusBand t;
   t.major_radius = 3;
   t.minor_radius = 1;
   t.tube_start = -1e-9;
   t.tube_end = 1e-9;
-  EXPECT_TRUE(t.sample(random).curvatures.isApprox(Vector2d(0.25, 1), 1e-6));
+  EXPECT_TRUE(samplePatch(t, random).curvatures.isApprox(Vector2d(0.25, 1), 1e-6));
   t.tube_start = kPi - 1e-9;
   t.tube_end = kPi + 1e-9;
-  EXPECT_TRUE(t.sample(random).curvatures.isApprox(Vector2d(-0.5, 1), 1e-6));
+  EXPECT_TRUE(samplePatch(t, random).curvatures.isApprox(Vector2d(-0.5, 1), 1e-6));
 }
 
 TEST(GeneratorTrimmedPatch, ConeCarrierHasItsApexWhereTheRadiusVanishes)
@@ -323,29 +323,29 @@ TEST(GeneratorTrimmedPatch, MalformedPatchesAreRejected)
 {
   CylinderBand c;
   c.radius = 0;
-  EXPECT_THROW(c.validate(), std::logic_error);
+  EXPECT_THROW(validatePatch(c), std::logic_error);
   c.radius = 1;
   c.z_max = c.z_min;
-  EXPECT_THROW(c.validate(), std::logic_error);
+  EXPECT_THROW(validatePatch(c), std::logic_error);
   c.z_max = 1;
   c.orientation = 0;
-  EXPECT_THROW(c.validate(), std::logic_error);
+  EXPECT_THROW(validatePatch(c), std::logic_error);
   ConeBand k;
   k.radius_at_max = k.radius_at_min;
-  EXPECT_THROW(k.validate(), std::logic_error);
+  EXPECT_THROW(validatePatch(k), std::logic_error);
   SphereZone s;
   s.z_max = 2;
-  EXPECT_THROW(s.validate(), std::logic_error);
+  EXPECT_THROW(validatePatch(s), std::logic_error);
   TorusBand t;
   t.major_radius = 1;
   t.minor_radius = 2; // spindle torus
-  EXPECT_THROW(t.validate(), std::logic_error);
+  EXPECT_THROW(validatePatch(t), std::logic_error);
   t.major_radius = 3;
   t.angle_span = 7;
-  EXPECT_THROW(t.validate(), std::logic_error);
+  EXPECT_THROW(validatePatch(t), std::logic_error);
   PlanarFace empty{ Frame(), Region2d{ Circle2d{ Vector2d::Zero(), 1 },
                                        { Circle2d{ Vector2d::Zero(), 1 } } } };
-  EXPECT_THROW(empty.validate(), std::logic_error);
+  EXPECT_THROW(validatePatch(empty), std::logic_error);
 }
 
 TEST(GeneratorTrimmedPatch, AngleRangesWrap)

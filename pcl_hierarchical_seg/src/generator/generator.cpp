@@ -138,52 +138,6 @@ sampleUneven(const ModelDefinition& def, const std::vector<double>& areas, std::
   return out;
 }
 
-Primitive
-transformed(const Primitive& primitive, const Eigen::Isometry3d& pose)
-{
-  const Eigen::Matrix3d r = pose.linear();
-  struct Mover
-  {
-    const Eigen::Isometry3d& pose;
-    const Eigen::Matrix3d& r;
-    Primitive
-    operator()(Plane s) const
-    {
-      s.normal = r * s.normal;
-      s.d -= s.normal.dot(pose.translation()); // n' . (R x + t) + d' = 0 for n . x + d = 0
-      return s;
-    }
-    Primitive
-    operator()(Sphere s) const
-    {
-      s.center = pose * s.center;
-      return s;
-    }
-    Primitive
-    operator()(Cylinder s) const
-    {
-      s.axis_point = pose * s.axis_point;
-      s.axis_dir = r * s.axis_dir;
-      return s;
-    }
-    Primitive
-    operator()(Cone s) const
-    {
-      s.apex = pose * s.apex;
-      s.axis_dir = r * s.axis_dir;
-      return s;
-    }
-    Primitive
-    operator()(Torus s) const
-    {
-      s.center = pose * s.center;
-      s.axis_dir = r * s.axis_dir;
-      return s;
-    }
-  };
-  return std::visit(Mover{ pose, r }, primitive);
-}
-
 void
 requireOption(bool ok, const std::string& message)
 {
@@ -254,7 +208,7 @@ generateModel(const std::string& name, const GeneratorOptions& options)
     Patch& p = model.patches[k];
     p.label = static_cast<std::uint32_t>(k);
     p.type = patchType(def.patches[k].geometry);
-    p.primitive = transformed(carrierPrimitive(def.patches[k].geometry), def.pose);
+    p.primitive = carrierPrimitive(posedPatch(def.patches[k].geometry, def.pose));
     p.role = def.patches[k].role;
     p.area = areas[k];
     p.orientation = orientationSign(def.patches[k].geometry);

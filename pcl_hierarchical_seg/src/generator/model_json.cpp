@@ -75,37 +75,40 @@ struct Reader
       throw std::invalid_argument(where + ": missing '" + key + "'");
     return object.at(key);
   }
+  /// The value at `key` when `ok(value)` holds, else an error saying it must be `what`.
+  template <typename T, typename Check>
+  T
+  typed(const char* key, Check ok, const char* what) const
+  {
+    const Json& j = at(key);
+    if (!ok(j))
+      throw std::invalid_argument(where + ": '" + key + "' must be " + what);
+    return j.get<T>();
+  }
   double
   number(const char* key) const
   {
-    const Json& j = at(key);
-    if (!j.is_number() || !std::isfinite(j.get<double>()))
-      throw std::invalid_argument(where + ": '" + key + "' must be a finite number");
-    return j.get<double>();
+    return typed<double>(
+        key, [](const Json& j) { return j.is_number() && std::isfinite(j.get<double>()); },
+        "a finite number");
   }
   std::uint64_t
   count(const char* key) const
   {
-    const Json& j = at(key);
-    if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<std::int64_t>() >= 0))
-      throw std::invalid_argument(where + ": '" + key + "' must be a non-negative integer");
-    return j.get<std::uint64_t>();
+    return typed<std::uint64_t>(
+        key, [](const Json& j) { return j.is_number_unsigned(); }, "a non-negative integer");
   }
   std::string
   text(const char* key) const
   {
-    const Json& j = at(key);
-    if (!j.is_string())
-      throw std::invalid_argument(where + ": '" + key + "' must be a string");
-    return j.get<std::string>();
+    return typed<std::string>(
+        key, [](const Json& j) { return j.is_string(); }, "a string");
   }
   bool
   flag(const char* key) const
   {
-    const Json& j = at(key);
-    if (!j.is_boolean())
-      throw std::invalid_argument(where + ": '" + key + "' must be true or false");
-    return j.get<bool>();
+    return typed<bool>(
+        key, [](const Json& j) { return j.is_boolean(); }, "true or false");
   }
   Eigen::Vector3d
   vector3(const char* key) const
@@ -131,41 +134,19 @@ struct Reader
 Primitive
 primitiveFrom(PrimitiveType type, const Reader& r)
 {
+  // Braced lists evaluate left to right, so a missing field is reported in reading order.
   switch (type) {
-  case PrimitiveType::Plane: {
-    Plane s;
-    s.normal = r.vector3("normal");
-    s.d = r.number("d");
-    return s;
-  }
-  case PrimitiveType::Sphere: {
-    Sphere s;
-    s.center = r.vector3("center");
-    s.radius = r.number("radius");
-    return s;
-  }
-  case PrimitiveType::Cylinder: {
-    Cylinder s;
-    s.axis_point = r.vector3("axis_point");
-    s.axis_dir = r.vector3("axis_dir");
-    s.radius = r.number("radius");
-    return s;
-  }
-  case PrimitiveType::Cone: {
-    Cone s;
-    s.apex = r.vector3("apex");
-    s.axis_dir = r.vector3("axis_dir");
-    s.half_angle = r.number("half_angle");
-    return s;
-  }
-  case PrimitiveType::Torus: {
-    Torus s;
-    s.center = r.vector3("center");
-    s.axis_dir = r.vector3("axis_dir");
-    s.major_radius = r.number("major_radius");
-    s.minor_radius = r.number("minor_radius");
-    return s;
-  }
+  case PrimitiveType::Plane:
+    return Plane{ r.vector3("normal"), r.number("d") };
+  case PrimitiveType::Sphere:
+    return Sphere{ r.vector3("center"), r.number("radius") };
+  case PrimitiveType::Cylinder:
+    return Cylinder{ r.vector3("axis_point"), r.vector3("axis_dir"), r.number("radius") };
+  case PrimitiveType::Cone:
+    return Cone{ r.vector3("apex"), r.vector3("axis_dir"), r.number("half_angle") };
+  case PrimitiveType::Torus:
+    return Torus{ r.vector3("center"), r.vector3("axis_dir"), r.number("major_radius"),
+                  r.number("minor_radius") };
   }
   throw std::invalid_argument(r.where + ": unknown primitive type");
 }

@@ -51,54 +51,32 @@ SurfacePatch
 cylinderBand(const Frame& axis, double radius, double z_min, double z_max, int orientation,
              std::string role)
 {
-  CylinderBand band;
-  band.frame = axis;
-  band.radius = radius;
-  band.z_min = z_min;
-  band.z_max = z_max;
-  band.orientation = orientation;
-  return SurfacePatch{ band, std::move(role) };
+  return { CylinderBand{ axis, radius, z_min, z_max, 0, kTwoPi, orientation },
+           std::move(role) };
 }
 
 SurfacePatch
 coneBand(const Frame& axis, double z_min, double radius_at_min, double z_max,
          double radius_at_max, int orientation, std::string role)
 {
-  ConeBand band;
-  band.frame = axis;
-  band.z_min = z_min;
-  band.z_max = z_max;
-  band.radius_at_min = radius_at_min;
-  band.radius_at_max = radius_at_max;
-  band.orientation = orientation;
-  return SurfacePatch{ band, std::move(role) };
+  return { ConeBand{ axis, z_min, z_max, radius_at_min, radius_at_max, 0, kTwoPi, orientation },
+           std::move(role) };
 }
 
 SurfacePatch
 sphereZone(const Frame& frame, double radius, double z_min, double z_max, int orientation,
            std::string role)
 {
-  SphereZone zone;
-  zone.frame = frame;
-  zone.radius = radius;
-  zone.z_min = z_min;
-  zone.z_max = z_max;
-  zone.orientation = orientation;
-  return SurfacePatch{ zone, std::move(role) };
+  return { SphereZone{ frame, radius, z_min, z_max, 0, kTwoPi, orientation }, std::move(role) };
 }
 
 SurfacePatch
 torusBand(const Frame& frame, double major_radius, double minor_radius, double tube_start,
           double tube_end, int orientation, std::string role)
 {
-  TorusBand band;
-  band.frame = frame;
-  band.major_radius = major_radius;
-  band.minor_radius = minor_radius;
-  band.tube_start = tube_start;
-  band.tube_end = tube_end;
-  band.orientation = orientation;
-  return SurfacePatch{ band, std::move(role) };
+  return { TorusBand{ frame, major_radius, minor_radius, tube_start, tube_end, 0, kTwoPi,
+                      orientation },
+           std::move(role) };
 }
 
 std::size_t

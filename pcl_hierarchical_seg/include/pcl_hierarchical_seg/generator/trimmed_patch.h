@@ -2,11 +2,12 @@
 /// \file trimmed_patch.h
 /// \brief The trimmed patches parts are made of: a primitive surface cut to a CAD face.
 ///
-/// One struct per primitive type, each with its exact area, an area-uniform sampler (a point,
-/// the solid's outward normal there and the principal curvatures), its untrimmed carrier
-/// primitive, and a membership test used by the watertightness tests. Each lays itself out in
-/// a Frame; the curved ones around the frame's z axis, with azimuths measured from its x axis
-/// towards its y axis.
+/// One plain struct per primitive type, laid out in a Frame (the curved ones around the
+/// frame's z axis, azimuths measured from its x axis towards its y axis), and one set of
+/// functions over all of them: exact area, an area-uniform sampler (a point, the solid's
+/// outward normal there and the principal curvatures), the untrimmed carrier primitive, the
+/// bounds, and a membership test used by the watertightness tests. Aggregates: a patch can be
+/// written CylinderBand{ frame, radius, z_min, z_max } with the defaults for the rest.
 
 #include <pcl_hierarchical_seg/core/primitive.h>
 #include <pcl_hierarchical_seg/generator/frame.h>
@@ -37,22 +38,6 @@ struct PlanarFace
 {
   Frame frame;
   Region2d region;
-
-  double
-  area() const;
-  SurfaceSample
-  sample(Random& random) const;
-  Primitive
-  carrier() const;
-  bool
-  contains(const Eigen::Vector3d& p, double tolerance) const;
-  int
-  orientationSign() const
-  {
-    return 1;
-  }
-  void
-  validate() const;
 };
 
 /// The cylinder of `radius` around the frame's z axis, heights [z_min, z_max], azimuths
@@ -68,28 +53,13 @@ struct CylinderBand
   double angle_start = 0;
   double angle_span = kTwoPi;
   int orientation = 1;
-
-  double
-  area() const;
-  SurfaceSample
-  sample(Random& random) const;
-  Primitive
-  carrier() const;
-  bool
-  contains(const Eigen::Vector3d& p, double tolerance) const;
-  int
-  orientationSign() const
-  {
-    return orientation;
-  }
-  void
-  validate() const;
 };
 
 /// A cone frustum band around the frame's z axis: the radius runs linearly from
 /// radius_at_min at z_min to radius_at_max at z_max (the two differ; one may be 0, a pointed
 /// tip). Azimuths and orientation as for CylinderBand (+1: normals away from the axis, a
-/// chamfer on a shaft; -1: towards it, a countersink).
+/// chamfer on a shaft; -1: towards it, a countersink). Its carrier Cone has the apex where
+/// the radius would reach 0 and axis_dir towards the opening.
 struct ConeBand
 {
   Frame frame;
@@ -100,23 +70,6 @@ struct ConeBand
   double angle_start = 0;
   double angle_span = kTwoPi;
   int orientation = 1;
-
-  double
-  area() const;
-  SurfaceSample
-  sample(Random& random) const;
-  /// The Cone with its apex where the radius would reach 0 and axis_dir towards the opening.
-  Primitive
-  carrier() const;
-  bool
-  contains(const Eigen::Vector3d& p, double tolerance) const;
-  int
-  orientationSign() const
-  {
-    return orientation;
-  }
-  void
-  validate() const;
 };
 
 /// The sphere of `radius` about the frame's origin, between heights z_min and z_max along the
@@ -131,22 +84,6 @@ struct SphereZone
   double angle_start = 0;
   double angle_span = kTwoPi;
   int orientation = 1;
-
-  double
-  area() const;
-  SurfaceSample
-  sample(Random& random) const;
-  Primitive
-  carrier() const;
-  bool
-  contains(const Eigen::Vector3d& p, double tolerance) const;
-  int
-  orientationSign() const
-  {
-    return orientation;
-  }
-  void
-  validate() const;
 };
 
 /// The ring torus (major_radius > minor_radius) around the frame's z axis through its
@@ -166,22 +103,6 @@ struct TorusBand
   double angle_start = 0;
   double angle_span = kTwoPi;
   int orientation = 1;
-
-  double
-  area() const;
-  SurfaceSample
-  sample(Random& random) const;
-  Primitive
-  carrier() const;
-  bool
-  contains(const Eigen::Vector3d& p, double tolerance) const;
-  int
-  orientationSign() const
-  {
-    return orientation;
-  }
-  void
-  validate() const;
 };
 
 /// One trimmed patch of any type (the alternatives are in PrimitiveType order, but use
@@ -215,9 +136,13 @@ validatePatch(const PatchGeometry& patch);
 /// The type of the patch's carrier primitive.
 PrimitiveType
 patchType(const PatchGeometry& patch);
+/// The same patch moved by `pose` (its frame is; the shape is not).
+PatchGeometry
+posedPatch(const PatchGeometry& patch, const Eigen::Isometry3d& pose);
 /// Axis-aligned bounds of the patch moved by `pose`: exact for planar faces (their outer
-/// shape) and within ~1e-4 of the patch size for the curved ones (a 257-point grid over the
-/// azimuth; the bands are ruled or low-order in the other parameter).
+/// shape) and within ~1e-4 of the patch size for the curved ones (a 257 x 257 grid over their
+/// parameters; 257 x 2 for the ruled cylinder and cone bands, whose extremes lie on their
+/// boundary arcs).
 Eigen::AlignedBox3d
 patchBounds(const PatchGeometry& patch, const Eigen::Isometry3d& pose);
 
