@@ -85,6 +85,24 @@ cmp -s "$WORK/cup.pcd" "$WORK/cup3.pcd" && fail "another seed gave the same clou
 "$BIN" --inspect "$WORK/shaft.pcd" >"$WORK/inspect.txt" 2>&1 || fail "--inspect failed on a good file"
 grep -q 'outliers: 300 points' "$WORK/inspect.txt" || fail "--inspect does not count the outliers"
 grep -q 'label 4 (torus)' "$WORK/inspect.txt" || fail "--inspect does not show the fillet torus"
+# --inspect reads both encodings back with the JSON's per-label counts (ASCII with NaN normals).
+"$BIN" --model nozzle --points 800 --outliers 0.05 --ascii -o "$WORK/nozzle.pcd" >/dev/null 2>&1 \
+  || fail "ASCII generation with outliers failed"
+for cloud in shaft nozzle; do
+  "$BIN" --inspect "$WORK/$cloud.pcd" >"$WORK/inspect_$cloud.txt" 2>&1 || fail "--inspect failed on $cloud.pcd"
+  python3 - "$WORK/inspect_$cloud.txt" "$WORK/$cloud.json" <<'PY' || fail "--inspect of $cloud.pcd disagrees with its JSON"
+import json, re, sys
+text, doc = open(sys.argv[1]).read(), json.load(open(sys.argv[2]))
+found = {int(m.group(1)): (m.group(2), int(m.group(3)))
+         for m in re.finditer(r"label (\d+) \((\w+)\): (\d+) points", text)}
+for p in doc["patches"]:
+    if p["n_points"]:
+        assert found[p["label"]] == (p["type"], p["n_points"]), (p["label"], found.get(p["label"]))
+outliers = re.search(r"outliers: (\d+) points", text)
+assert int(outliers.group(1)) == doc["n_outliers"], text
+assert re.search(r": (\d+) points\]", text).group(1) == str(doc["n_points"])
+PY
+done
 printf 'junk\n' >"$WORK/junk.pcd"
 "$BIN" --inspect "$WORK/junk.pcd" >/dev/null 2>&1 && fail "--inspect accepted a junk file"
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n' >"$WORK/xyz.pcd"
