@@ -235,6 +235,24 @@ TEST_P(GeneratorAnyModel, PoseIsFarFromAxisAligned)
   EXPECT_GT(def.pose.translation().norm(), 1.0);
 }
 
+TEST_P(GeneratorAnyModel, BoundsHoldEverySampleAndAreTight)
+{
+  // patchBounds is exact for planar faces and within 1e-4 relative for curved patches.
+  const ModelDefinition def = defineModel(GetParam());
+  Eigen::AlignedBox3d bounds, samples;
+  for (const SurfacePatch& p : def.patches)
+    bounds.extend(patchBounds(p.geometry, def.pose));
+  const double diag = bounds.diagonal().norm();
+  Random random(43);
+  for (std::size_t k = 0; k < def.patches.size(); ++k)
+    for (int i = 0; i < 20000; ++i) {
+      const Vector3d p = def.pose * samplePatch(def.patches[k].geometry, random).position;
+      EXPECT_LE(bounds.exteriorDistance(p), 1e-4 * diag) << def.patches[k].role;
+      samples.extend(p);
+    }
+  EXPECT_GT(samples.diagonal().norm(), 0.99 * diag);
+}
+
 TEST_P(GeneratorAnyModel, PartSizeIsRealistic)
 {
   const double diag = localBounds(defineModel(GetParam())).diagonal().norm();
