@@ -77,11 +77,27 @@ parse(int argc, char** argv)
       a.params.lazy_updates = false;
     else if (k == "--no-refine")
       a.params.refine = false;
+    else if (k == "--distance-factor")
+      a.params.distance_factor = std::stod(value());
+    else if (k == "--distance-floor")
+      a.params.distance_floor = std::stod(value());
+    else if (k == "--inlier-fraction")
+      a.params.inlier_fraction = std::stod(value());
+    else if (k == "--normal-angle")
+      a.params.max_normal_angle = std::stod(value());
+    else if (k == "--normal-fraction")
+      a.params.normal_fraction = std::stod(value());
+    else if (k == "--min-segment")
+      a.params.min_segment_points = std::stoul(value());
+    else if (k == "--no-merge")
+      a.params.merge_neighbours = false;
     else if (k == "--csv")
       a.csv = value();
     else if (k == "--cut") {
       const std::string c = value();
-      if (c == "first")
+      if (c == "inlier")
+        a.params.cut = hps::CutMethod::InlierTest;
+      else if (c == "first")
         a.params.cut = hps::CutMethod::StopAtFirstViolation;
       else if (c == "skip")
         a.params.cut = hps::CutMethod::SkipViolatingMerges;
@@ -125,6 +141,14 @@ main(int argc, char** argv)
       std::vector<hps::PrimitiveType> found_types;
       for (const auto& s : r.segmentation.segments)
         found_types.push_back(s.fit.ok() ? s.fit.type() : hps::PrimitiveType::Plane);
+      if (std::getenv("HPS_EVAL_DEBUG")) {
+        const hps::StageTimings& t = r.timings;
+        std::fprintf(stderr,
+                     "  knn %.2f normals %.2f orient %.2f curv %.2f cluster %.2f cut %.2f "
+                     "refine %.2f fit %.2f  noise %.2e\n",
+                     t.knn, t.normals, t.orientation, t.curvatures, t.clustering, t.cut,
+                     t.refinement, t.fitting, r.geometry.noise_level);
+      }
       if (std::getenv("HPS_EVAL_DEBUG"))
         for (std::size_t s = 0; s < found_types.size(); ++s)
           std::fprintf(stderr, "  segment %zu: %zu points, %s\n", s,
@@ -133,6 +157,13 @@ main(int argc, char** argv)
       const auto found = hps::segmentsFromLabels(r.segmentation.labels, found_types);
       const hps::SegmentationScore score =
           hps::scoreSegmentation(truth, found, model.labels.size());
+      if (std::getenv("HPS_EVAL_DEBUG"))
+        for (std::size_t g = 0; g < truth.size(); ++g)
+          std::fprintf(stderr, "  truth %2zu %-9s %6zu pts  IoU %.3f  matched %s  (%s)\n", g,
+                       hps::toString(truth[g].type), truth[g].points.size(), score.iou[g],
+                       score.matched[g] >= 0 ? hps::toString(found[score.matched[g]].type)
+                                             : "-",
+                       model.patches[g].role.c_str());
       std::printf("%-22s %7zu %5zu %5zu %7.3f %7.3f %7.2f\n", name.c_str(), model.labels.size(),
                   truth.size(), found.size(), score.mean_iou, score.type_accuracy, sec);
       if (csv)

@@ -42,7 +42,21 @@ struct Merge
   hps::NodeId low, high;
   double cost;
   bool bridge;
+  float bend; ///< the tie-break: 1 - cos of the angle between the mean normals, to 1e-6
 };
+
+float
+bendOf(const hps::PointData& data, const std::set<hps::PointIndex>& a,
+       const std::set<hps::PointIndex>& b)
+{
+  Eigen::Vector3d na = Eigen::Vector3d::Zero(), nb = Eigen::Vector3d::Zero();
+  for (hps::PointIndex p : a)
+    na += data.normals[p];
+  for (hps::PointIndex p : b)
+    nb += data.normals[p];
+  const double d = 1.0 - na.dot(nb) / (na.norm() * nb.norm());
+  return static_cast<float>(std::round(std::max(0.0, d) * 1e6) * 1e-6);
+}
 
 /// Algorithm 1 as printed, with nothing clever: every step recomputes the cost of every
 /// arc between the current clusters and contracts the least by the engine's tie rule.
@@ -85,9 +99,10 @@ naiveAlgorithmOne(const hps::PointData& data, const hps::NeighbourGraph& graph,
       double cost = t < 0 ? 0 : fits[t].residual;
       if (cost <= floor_rms * floor_rms * hps::weightSum(subset))
         cost = 0;
-      const Merge m{ ends.first, ends.second, cost, bridge };
-      if (!found || std::tie(m.bridge, m.cost, m.high, m.low) <
-                        std::tie(best.bridge, best.cost, best.high, best.low)) {
+      const Merge m{ ends.first, ends.second, cost, bridge,
+                     bendOf(data, alive[ends.first], alive[ends.second]) };
+      if (!found || std::tie(m.bridge, m.cost, m.bend, m.high, m.low) <
+                        std::tie(best.bridge, best.cost, best.bend, best.high, best.low)) {
         best = m;
         found = true;
       }

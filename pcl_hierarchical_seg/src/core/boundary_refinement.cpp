@@ -20,7 +20,7 @@ isMovable(const std::vector<bool>* movable, std::uint32_t label)
 BoundaryRefinementResult
 refineBoundaries(const PointData& data, const NeighbourGraph& graph,
                  std::vector<std::uint32_t>& labels, const BoundaryRefinementOptions& options,
-                 const std::vector<bool>* movable)
+                 const std::vector<bool>* movable, const std::vector<bool>* dissolve)
 {
   BoundaryRefinementResult result;
   const std::size_t n = labels.size();
@@ -45,7 +45,7 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
     for (std::size_t l = 0; l < label_count; ++l) {
       primitive[l].reset();
-      if (members[l].empty())
+      if (members[l].empty() || (dissolve && l < dissolve->size() && (*dissolve)[l]))
         continue;
       const PrimitiveFit fit =
           fitSegment(PointSubset::of(data, members[l].data(), members[l].size()), options.fit);

@@ -30,16 +30,22 @@ meridianOf(const Cone& c, const Eigen::Vector3d& p)
 } // namespace
 
 double
-Cone::distance(const Eigen::Vector3d& p) const
+Cone::signedDistance(const Eigen::Vector3d& p) const
 {
   const Meridian m = meridianOf(*this, p);
   const double sn = std::sin(half_angle), cs = std::cos(half_angle);
   // Position of the foot point along the ruling (apex at 0); behind the apex the apex itself
-  // is the nearest point of the nappe.
+  // is the nearest point of the nappe, and such points are outside.
   const double along = m.rho * sn + m.h * cs;
   if (along <= 0)
-    return std::hypot(m.rho, m.h);
-  return std::abs(m.rho * cs - m.h * sn);
+    return std::sqrt(m.rho * m.rho + m.h * m.h);
+  return m.rho * cs - m.h * sn;
+}
+
+double
+Cone::distance(const Eigen::Vector3d& p) const
+{
+  return std::abs(signedDistance(p));
 }
 
 Eigen::Vector3d

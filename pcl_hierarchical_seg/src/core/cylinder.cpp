@@ -16,9 +16,15 @@ radialPart(const Cylinder& c, const Eigen::Vector3d& p)
 } // namespace
 
 double
+Cylinder::signedDistance(const Eigen::Vector3d& p) const
+{
+  return radialPart(*this, p).norm() - radius;
+}
+
+double
 Cylinder::distance(const Eigen::Vector3d& p) const
 {
-  return std::abs(radialPart(*this, p).norm() - radius);
+  return std::abs(signedDistance(p));
 }
 
 Eigen::Vector3d

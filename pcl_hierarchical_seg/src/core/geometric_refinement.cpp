@@ -132,13 +132,6 @@ isValid(const Primitive& p)
   return std::visit(Check{}, p);
 }
 
-/// Signed geometric residual: positive on the side the primitive's normal points to.
-double
-signedResidual(const Primitive& p, const Eigen::Vector3d& x)
-{
-  const Eigen::Vector3d foot = project(p, x);
-  return (x - foot).dot(normalAt(p, x));
-}
 } // namespace
 
 double
@@ -184,7 +177,7 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
   for (int iter = 0; iter < options.max_iterations; ++iter) {
     for (std::size_t k = 0; k < rows.size(); ++k)
       r[k] =
-          std::sqrt(points.weight(rows[k])) * signedResidual(current, points.position(rows[k]));
+          std::sqrt(points.weight(rows[k])) * signedDistance(current, points.position(rows[k]));
     // Forward differences: the steps are tiny against the extent (lengths) or a radian.
     for (int j = 0; j < dof; ++j) {
       const double h = isAngle(type, j) ? 1e-7 : 1e-7 * extent;
@@ -193,7 +186,7 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
       const Primitive moved = applyUpdate(current, delta);
       for (std::size_t k = 0; k < rows.size(); ++k)
         jac(k, j) = (std::sqrt(points.weight(rows[k])) *
-                         signedResidual(moved, points.position(rows[k])) -
+                         signedDistance(moved, points.position(rows[k])) -
                      r[k]) /
                     h;
     }

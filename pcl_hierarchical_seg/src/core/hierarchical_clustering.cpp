@@ -4,6 +4,7 @@
 #include <pcl_hierarchical_seg/core/primitive_selection.h>
 
 #include <algorithm>
+#include <cmath>
 #include <omp.h>
 #include <queue>
 #include <stdexcept>
@@ -17,6 +18,7 @@ struct QueuedArc
 {
   bool bridge;
   double cost;      ///< the cost, or (not fresh) a lower bound of it
+  float bend;       ///< tie-break: how much the two clusters' mean normals disagree
   NodeId high, low; ///< the two end nodes, high > low
   PrimitiveType type;
   bool has_fit;
@@ -25,11 +27,12 @@ struct QueuedArc
   auto
   key() const
   {
-    return std::tie(bridge, cost, high, low);
+    return std::tie(bridge, cost, bend, high, low);
   }
 };
 
-/// Priority order: ordinary arcs before bridges, then cost, then the older pair.
+/// Priority order: ordinary arcs before bridges, then cost, then the pair whose mean normals
+/// agree best, then the older pair.
 struct Later
 {
   bool
@@ -76,6 +79,7 @@ public:
     }
     count_.assign(nodes, 0);
     weight_.assign(nodes, 0);
+    normal_sum_.assign(nodes, Eigen::Vector3d::Zero());
     own_cost_.assign(nodes, 0);
     adjacency_.resize(nodes);
     alive_.assign(nodes, false);
@@ -89,6 +93,8 @@ public:
       }
       count_[i] = 1;
       weight_[i] = w;
+      if (!data.normals.empty())
+        normal_sum_[i] = w * data.normals[i];
       alive_[i] = true;
       for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
         adjacency_[i].push_back({ *j, false, 0.0 });
@@ -114,8 +120,8 @@ public:
     for (std::size_t i = 0; i < n_; ++i)
       for (const Neighbour& nb : adjacency_[i])
         if (nb.node > i)
-          queue_.push({ nb.bridge, 0.0, nb.node, static_cast<NodeId>(i), PrimitiveType::Plane,
-                        false, true });
+          queue_.push({ nb.bridge, 0.0, bend(nb.node, static_cast<NodeId>(i)), nb.node,
+                        static_cast<NodeId>(i), PrimitiveType::Plane, false, true });
     std::vector<MergeRecord> merges;
     merges.reserve(n_ - 1);
     const std::size_t report_every = std::max<std::size_t>(1, (n_ - 1) / 100);
@@ -190,6 +196,18 @@ private:
     return c;
   }
 
+  /// 1 - cos of the angle between the clusters' mean normals, rounded to 1e-6 so that the
+  /// order of the sums' round-off cannot decide a tie (1 without normals).
+  float
+  bend(NodeId a, NodeId b) const
+  {
+    const double la = normal_sum_[a].norm(), lb = normal_sum_[b].norm();
+    if (!(la > 0) || !(lb > 0))
+      return 1.0f;
+    const double d = 1.0 - normal_sum_[a].dot(normal_sum_[b]) / (la * lb);
+    return static_cast<float>(std::round(std::max(0.0, d) * 1e6) * 1e-6);
+  }
+
   /// Records the queued key of arc {a, b} on both sides.
   void
   setKnown(NodeId a, NodeId b, double cost)
@@ -237,6 +255,7 @@ private:
     count_[self] = count_[arc.low] + count_[arc.high];
     weight_[self] = weight_[arc.low] + weight_[arc.high];
     own_cost_[self] = arc.cost;
+    normal_sum_[self] = normal_sum_[arc.low] + normal_sum_[arc.high];
     record.weight_sum = weight_[self];
 
     if (sampled_) {
@@ -298,7 +317,8 @@ private:
 
     if (options_.lazy_updates) {
       for (const Neighbour& nb : merged)
-        queue_.push({ nb.bridge, nb.known, self, nb.node, PrimitiveType::Plane, false, false });
+        queue_.push({ nb.bridge, nb.known, bend(self, nb.node), self, nb.node,
+                      PrimitiveType::Plane, false, false });
       return record;
     }
     // Eager: re-key every arc at the new node now (Algorithm 1, line 9). The unions are
@@ -316,8 +336,8 @@ private:
     for (std::size_t k = 0; k < merged.size(); ++k) {
       merged[k].known = costs[k].cost;
       setKnown(merged[k].node, self, costs[k].cost);
-      queue_.push({ merged[k].bridge, costs[k].cost, self, merged[k].node, costs[k].type,
-                    costs[k].has_fit, true });
+      queue_.push({ merged[k].bridge, costs[k].cost, bend(self, merged[k].node), self,
+                    merged[k].node, costs[k].type, costs[k].has_fit, true });
     }
     return record;
   }
@@ -334,7 +354,8 @@ private:
   std::vector<PlaneMoments> moments_;            ///< sampled fits: the exact plane
   std::vector<std::size_t> count_;
   std::vector<double> weight_;
-  std::vector<double> own_cost_; ///< each node's merge cost
+  std::vector<double> own_cost_;            ///< each node's merge cost
+  std::vector<Eigen::Vector3d> normal_sum_; ///< sum of w n over each node's points
   std::vector<std::vector<Neighbour>> adjacency_;
   std::vector<bool> alive_;
   std::vector<Scratch> scratch_;

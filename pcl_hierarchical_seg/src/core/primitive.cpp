@@ -79,6 +79,12 @@ parameterCount(PrimitiveType type)
 }
 
 double
+signedDistance(const Primitive& primitive, const Eigen::Vector3d& p)
+{
+  return std::visit([&](const auto& shape) { return shape.signedDistance(p); }, primitive);
+}
+
+double
 distance(const Primitive& primitive, const Eigen::Vector3d& p)
 {
   return std::visit([&](const auto& shape) { return shape.distance(p); }, primitive);

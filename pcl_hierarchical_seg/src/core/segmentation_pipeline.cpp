@@ -1,4 +1,7 @@
+#include <pcl_hierarchical_seg/core/inlier_test.h>
+#include <pcl_hierarchical_seg/core/noise_estimation.h>
 #include <pcl_hierarchical_seg/core/normal_orientation.h>
+#include <pcl_hierarchical_seg/core/segment_merging.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 
 #include <algorithm>
@@ -18,21 +21,14 @@ lap(std::chrono::steady_clock::time_point& start)
   return s;
 }
 
-double
-median(std::vector<double> v)
-{
-  if (v.empty())
-    return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
 } // namespace
 
 const char*
 toString(CutMethod method)
 {
   switch (method) {
+  case CutMethod::InlierTest:
+    return "inlier_test";
   case CutMethod::StopAtFirstViolation:
     return "stop_at_first_violation";
   case CutMethod::SkipViolatingMerges:
@@ -63,6 +59,15 @@ validateParameters(const SegmentationParameters& p)
     fail("segment_count must be >= 1 for the segment-count cut");
   if (p.refinement_rounds < 0)
     fail("refinement_rounds must be >= 0");
+  if (!(p.distance_factor > 0) || !(p.distance_floor >= 0))
+    fail("distance_factor must be > 0 and distance_floor >= 0");
+  if (!(p.inlier_fraction > 0 && p.inlier_fraction <= 1) ||
+      !(p.normal_fraction >= 0 && p.normal_fraction <= 1))
+    fail("inlier_fraction must be in (0, 1] and normal_fraction in [0, 1]");
+  if (!(p.max_normal_angle > 0 && p.max_normal_angle <= 90))
+    fail("max_normal_angle must be in (0, 90] degrees");
+  if (!(p.noise_level >= 0))
+    fail("noise_level must be >= 0");
 }
 
 PointGeometry
@@ -90,7 +95,6 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   np.threads = params.threads;
   NormalEstimate estimate = estimateNormals(g.data.positions, table, np);
   g.plane_residuals = std::move(estimate.plane_residuals);
-  g.noise_level = median(g.plane_residuals);
   g.graph = symmetricKnnGraph(table, table.columnsFor(params.k_graph));
   if (input_normals) {
     if (input_normals->size() != n)
@@ -108,6 +112,10 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
     orientNormals(g.data.positions, g.graph, g.data.normals);
     t.orientation += lap(clock);
   }
+
+  g.quadric_residuals = quadricResiduals(g.data.positions, g.data.normals, table,
+                                         table.columnsFor(params.k_normals), params.threads);
+  g.noise_level = noiseLevel(g.quadric_residuals);
 
   CurvatureEstimationParams cp;
   cp.k = table.columnsFor(params.k_normals);
@@ -143,8 +151,23 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   StageTimings local;
   StageTimings& t = timings ? *timings : local;
   auto clock = std::chrono::steady_clock::now();
+  SegmentFitOptions fit;
+  fit.primitives = params.primitives;
+  fit.selection.residual_floor = params.cost_floor;
+  fit.geometric_refinement = params.geometric_polish;
+  InlierTestOptions test;
+  test.noise_level = params.noise_level > 0 ? params.noise_level : geometry.noise_level;
+  test.distance_factor = params.distance_factor;
+  test.distance_floor = params.distance_floor;
+  test.inlier_fraction = params.inlier_fraction;
+  test.max_normal_angle = params.max_normal_angle * 3.14159265358979323846 / 180.0;
+  test.normal_fraction = params.normal_fraction;
+  test.fit = fit;
   std::vector<NodeId> cut;
   switch (params.cut) {
+  case CutMethod::InlierTest:
+    cut = cutByInlierTest(tree, geometry.data, test, params.threads);
+    break;
   case CutMethod::StopAtFirstViolation:
     cut = cutAtRelativeError(tree, params.epsilon, RelativeErrorCut::StopAtFirstViolation);
     break;
@@ -156,28 +179,30 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
     break;
   }
   std::vector<std::uint32_t> labels = labelsOfCut(tree, cut);
+  const std::vector<std::uint32_t> cut_labels = labels;
+  if (params.cut == CutMethod::InlierTest && params.merge_neighbours)
+    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test);
   t.cut += lap(clock);
 
-  SegmentFitOptions fit;
-  fit.primitives = params.primitives;
-  fit.selection.residual_floor = params.cost_floor;
-  fit.geometric_refinement = params.geometric_polish;
-  if (params.refine && params.refinement_rounds > 0) {
+  std::vector<bool> fragments;
+  if (params.min_segment_points > 0)
+    fragments = smallSegments(labels, params.min_segment_points);
+  if ((params.refine && params.refinement_rounds > 0) || !fragments.empty()) {
     BoundaryRefinementOptions ro;
-    ro.max_rounds = params.refinement_rounds;
+    ro.max_rounds = params.refine ? std::max(params.refinement_rounds, 1) : 1;
     ro.fit = fit;
     ro.fit.geometric_refinement = false; // the rounds only need distances; polish once, below
     ro.threads = params.threads;
-    const std::vector<std::uint32_t> before = labels;
-    refineBoundaries(geometry.data, geometry.graph, labels, ro);
-    // A segment that gained or lost points is no longer the tree node it was cut as.
-    for (std::size_t p = 0; p < labels.size(); ++p)
-      if (labels[p] != before[p]) {
-        cut[before[p]] = kNoNode;
-        if (labels[p] < cut.size())
-          cut[labels[p]] = kNoNode;
-      }
+    refineBoundaries(geometry.data, geometry.graph, labels, ro, nullptr,
+                     fragments.empty() ? nullptr : &fragments);
   }
+  // A segment that gained or lost points is no longer the tree node it was cut as.
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    if (labels[p] != cut_labels[p]) {
+      cut[cut_labels[p]] = kNoNode;
+      if (labels[p] < cut.size())
+        cut[labels[p]] = kNoNode;
+    }
   t.refinement += lap(clock);
   Segmentation seg = makeSegmentation(geometry.data, labels, fit, 1.0, cut, params.threads);
   t.fitting += lap(clock);

@@ -8,9 +8,15 @@
 namespace hps {
 
 double
+Sphere::signedDistance(const Eigen::Vector3d& p) const
+{
+  return (p - center).norm() - radius;
+}
+
+double
 Sphere::distance(const Eigen::Vector3d& p) const
 {
-  return std::abs((p - center).norm() - radius);
+  return std::abs(signedDistance(p));
 }
 
 Eigen::Vector3d

@@ -25,8 +25,8 @@ nearestOnCircularAxis(const Torus& t, const Eigen::Vector3d& p)
   const double rho = r.norm();
   const Eigen::Vector3d radial =
       rho > 0 ? Eigen::Vector3d(r / rho) : anyPerpendicular(t.axis_dir);
-  const double near = std::hypot(rho - t.major_radius, h);
-  const double far = std::hypot(rho + t.major_radius, h);
+  const double near = std::sqrt((rho - t.major_radius) * (rho - t.major_radius) + h * h);
+  const double far = std::sqrt((rho + t.major_radius) * (rho + t.major_radius) + h * h);
   if (std::abs(near - t.minor_radius) <= std::abs(far - t.minor_radius))
     return { t.center + t.major_radius * radial, near };
   return { t.center - t.major_radius * radial, far };
@@ -95,9 +95,15 @@ torusResidual(const Torus& t, const PointSubset& points)
 } // namespace
 
 double
+Torus::signedDistance(const Eigen::Vector3d& p) const
+{
+  return nearestOnCircularAxis(*this, p).dist - minor_radius;
+}
+
+double
 Torus::distance(const Eigen::Vector3d& p) const
 {
-  return std::abs(nearestOnCircularAxis(*this, p).dist - minor_radius);
+  return std::abs(signedDistance(p));
 }
 
 Eigen::Vector3d

@@ -42,10 +42,14 @@ struct BoundaryRefinementResult
 /// \param graph U (the paper walks the k-NN arcs; U holds them both ways).
 /// \param movable optional, indexed by label: only points of labels marked true move, and only
 ///        to such labels (the local variant: a selected cluster and its neighbours).
+/// \param dissolve optional, indexed by label: labels marked true are treated as having no
+///        primitive, so their points leave for adjacent clusters (fragments, see
+///        segment_merging.h).
 BoundaryRefinementResult
 refineBoundaries(const PointData& data, const NeighbourGraph& graph,
                  std::vector<std::uint32_t>& labels, const BoundaryRefinementOptions& options,
-                 const std::vector<bool>* movable = nullptr);
+                 const std::vector<bool>* movable = nullptr,
+                 const std::vector<bool>* dissolve = nullptr);
 
 /// The labels of the clusters adjacent to `label` in U (excluding it), ascending.
 std::vector<std::uint32_t>

@@ -20,6 +20,9 @@ struct Cone
 
   /// Exact distance to the nappe; a point whose foot point would fall behind the apex is
   /// nearest to the apex itself.
+  /// Distance to the surface, positive on the side normalAt() points to.
+  double
+  signedDistance(const Eigen::Vector3d& p) const;
   double
   distance(const Eigen::Vector3d& p) const;
   Eigen::Vector3d

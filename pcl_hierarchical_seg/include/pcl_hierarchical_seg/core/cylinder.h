@@ -16,6 +16,9 @@ struct Cylinder
   Eigen::Vector3d axis_dir = Eigen::Vector3d::UnitZ(); ///< unit
   double radius = 1.0;
 
+  /// Distance to the surface, positive on the side normalAt() points to.
+  double
+  signedDistance(const Eigen::Vector3d& p) const;
   double
   distance(const Eigen::Vector3d& p) const;
   Eigen::Vector3d

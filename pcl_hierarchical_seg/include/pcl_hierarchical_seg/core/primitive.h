@@ -60,6 +60,9 @@ minimumPoints(PrimitiveType type);
 int
 parameterCount(PrimitiveType type);
 
+/// Distance from p to the surface, positive on the side normalAt() points to.
+double
+signedDistance(const Primitive& primitive, const Eigen::Vector3d& p);
 /// Euclidean distance from p to the primitive's surface.
 double
 distance(const Primitive& primitive, const Eigen::Vector3d& p);

@@ -22,6 +22,10 @@ namespace hps {
 /// How a segmentation is read off the tree.
 enum class CutMethod
 {
+  /// Beyond the paper (the default): the largest nodes whose points one primitive explains
+  /// within a few noise levels (inlier_test.h), then adjacent segments one primitive
+  /// explains are joined and fragments dissolved (segment_merging.h).
+  InlierTest,
   /// Paper, literal: stop before the first merge whose relative RMS exceeds epsilon.
   StopAtFirstViolation,
   /// Paper, second reading: skip violating merges and keep going (PAPER_NOTES).
@@ -52,9 +56,23 @@ struct SegmentationParameters
   std::size_t sample_size = 48;
 
   // The cut (section 3.2).
-  CutMethod cut = CutMethod::StopAtFirstViolation;
+  CutMethod cut = CutMethod::InlierTest;
   double epsilon = 0.01;         ///< relative RMS threshold of the two epsilon cuts
   std::size_t segment_count = 0; ///< for CutMethod::SegmentCount
+  /// The inlier test (CutMethod::InlierTest): distances within
+  /// max(distance_factor * noise, distance_floor) for inlier_fraction of the points, normals
+  /// within max_normal_angle (degrees) for normal_fraction. noise_level > 0 overrides the
+  /// level measured on the cloud (both relative to the diagonal).
+  double distance_factor = 4.0;
+  double distance_floor = 1e-3;
+  double inlier_fraction = 0.99;
+  double max_normal_angle = 25.0;
+  double normal_fraction = 0.9;
+  double noise_level = 0;
+  /// Join adjacent segments whose union passes the inlier test.
+  bool merge_neighbours = true;
+  /// Segments with fewer points dissolve into their neighbours (0: keep all).
+  std::size_t min_segment_points = 20;
 
   // Algorithm 2 and the reported primitives.
   bool refine = true;
@@ -81,10 +99,11 @@ struct StageTimings
 struct PointGeometry
 {
   NormalisedFrame frame;
-  PointData data;                      ///< positions, oriented normals, curvatures, weights
-  std::vector<double> plane_residuals; ///< local plane RMS per point (frame units)
-  NeighbourGraph graph;                ///< U
-  /// Median local plane residual: the noise level of the cloud, relative to the diagonal.
+  PointData data;                        ///< positions, oriented normals, curvatures, weights
+  std::vector<double> plane_residuals;   ///< local plane RMS per point (frame units)
+  std::vector<double> quadric_residuals; ///< local quadric RMS per point (noise_estimation.h)
+  NeighbourGraph graph;                  ///< U
+  /// Median local quadric residual: the noise level of the cloud, relative to the diagonal.
   double noise_level = 0;
 };
 

@@ -15,6 +15,9 @@ struct Sphere
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 1.0;
 
+  /// Distance to the surface, positive on the side normalAt() points to.
+  double
+  signedDistance(const Eigen::Vector3d& p) const;
   double
   distance(const Eigen::Vector3d& p) const;
   Eigen::Vector3d

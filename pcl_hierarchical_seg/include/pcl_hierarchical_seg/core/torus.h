@@ -18,6 +18,9 @@ struct Torus
   double major_radius = 2.0;                           ///< radius of the circular axis
   double minor_radius = 1.0;                           ///< radius of the generating circle
 
+  /// Distance to the surface, positive on the side normalAt() points to.
+  double
+  signedDistance(const Eigen::Vector3d& p) const;
   double
   distance(const Eigen::Vector3d& p) const;
   Eigen::Vector3d

@@ -1,0 +1,62 @@
+#pragma once
+/// \file inlier_test.h
+/// \brief Whether one primitive explains a set of points, judged point by point against the
+/// noise level of the cloud: the test behind the default cut (beyond the paper).
+///
+/// The paper's cut compares a cluster's RMS residual with epsilon = 1 % of the diagonal.
+/// An RMS hides what users care about: a hole wall merged into its face raises the RMS of
+/// a large face by little. Here a set is explained when nearly all of its points lie within
+/// a few noise levels of the primitive and nearly all of their normals agree with it; the
+/// noise level is measured on the cloud (local plane residuals), so one setting serves
+/// clean CAD samples and noisy scans alike.
+
+#include <pcl_hierarchical_seg/core/segmentation.h>
+
+namespace hps {
+
+struct InlierTestOptions
+{
+  /// The cloud's noise level (RMS, length units), e.g. PointGeometry::noise_level.
+  double noise_level = 0;
+  /// A point is an inlier within max(distance_factor * noise_level, distance_floor).
+  double distance_factor = 4.0;
+  double distance_floor = 1e-3; ///< length units (1e-3 of the diagonal in the core's frame)
+  /// At least this fraction of the weight must be inliers.
+  double inlier_fraction = 0.99;
+  /// A normal agrees within this angle (radians; unsigned: a hole's normals face the axis).
+  double max_normal_angle = 25.0 * 3.14159265358979323846 / 180.0;
+  /// At least this fraction of the weight must have agreeing normals.
+  double normal_fraction = 0.9;
+  /// Fit on at most this many points (an even stride); the test itself reads every point.
+  std::size_t fit_points = 512;
+  SegmentFitOptions fit;
+};
+
+struct InlierTestResult
+{
+  bool explained = false;
+  PrimitiveFit fit; ///< fitted on the (strided) points
+  double inlier_fraction = 0;
+  double normal_fraction = 0;
+};
+
+/// Fits the points and tests them (see the file comment). Sets of fewer than 3 points are
+/// explained by definition (no primitive is determined, none is contradicted).
+InlierTestResult
+testInliers(const PointData& data, const PointIndex* points, std::size_t count,
+            const InlierTestOptions& options);
+
+} // namespace hps
+
+#include <pcl_hierarchical_seg/core/cluster_tree.h>
+
+namespace hps {
+
+/// The cut of the largest nodes the inlier test explains, top-down from the root (children
+/// of a node that fails are tried in turn); the nodes of one level are tested in parallel.
+/// Sorted by node id.
+std::vector<NodeId>
+cutByInlierTest(const ClusterTree& tree, const PointData& data,
+                const InlierTestOptions& options, int threads = 0);
+
+} // namespace hps

@@ -1,0 +1,35 @@
+#pragma once
+/// \file noise_estimation.h
+/// \brief The noise level of a cloud, measured so that curvature does not count as noise.
+///
+/// The residual of a local plane fit grows with curvature (a thin pipe sampled without noise
+/// has a large one), so it overstates the noise of curved parts. Here each neighbourhood is
+/// fitted with a quadratic height field over the tangent plane, z = a x^2 + b xy + c y^2 +
+/// d x + e y + f, which absorbs curvature; what remains is noise (and, at sharp edges, the
+/// crease, which the median ignores).
+
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace hps {
+
+/// Per point, the RMS residual of the quadratic height field through it and its first k
+/// neighbours, corrected for the six fitted parameters (so that for Gaussian noise of sigma
+/// along the normal its expectation is about sigma). Points whose neighbourhood does not
+/// determine the fit get NaN and are left out of noiseLevel().
+/// \param positions N points; \param normals N unit normals (orientation irrelevant).
+/// \param k neighbours per point, >= 7 (the first k columns of the table).
+std::vector<double>
+quadricResiduals(const std::vector<Eigen::Vector3d>& positions,
+                 const std::vector<Eigen::Vector3d>& normals, const KnnTable& table,
+                 std::size_t k, int threads = 0);
+
+/// The cloud's noise level: the median of quadricResiduals (length units), 0 for an empty
+/// or degenerate cloud.
+double
+noiseLevel(const std::vector<double>& quadric_residuals);
+
+} // namespace hps

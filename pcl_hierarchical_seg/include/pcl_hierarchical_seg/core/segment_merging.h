@@ -1,0 +1,30 @@
+#pragma once
+/// \file segment_merging.h
+/// \brief Repairs of a cut beyond the paper: adjacent segments that one primitive explains
+/// are joined, and fragments too small to be a feature dissolve into their neighbours.
+///
+/// The greedy order of Algorithm 1 can split one face between two subtrees (a sliver of a
+/// neighbouring face merged in early, and the face's two halves met only above it), so no
+/// cut of the tree holds the face whole. Joining adjacent segments whose union passes the
+/// inlier test mends that without giving up the tree's segments.
+
+#include <pcl_hierarchical_seg/core/inlier_test.h>
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
+
+#include <vector>
+
+namespace hps {
+
+/// Joins adjacent segments whose union passes the inlier test. Small segments are tried
+/// first, each with its neighbours in order of shared boundary (longest first); passes are
+/// repeated until one joins nothing. Labels are kept (a joined segment takes the label of
+/// the larger), so some labels may end up empty. Returns the number of joins.
+std::size_t
+mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
+                         std::vector<std::uint32_t>& labels, const InlierTestOptions& options);
+
+/// Labels of segments with fewer than `min_points` points (candidates to dissolve).
+std::vector<bool>
+smallSegments(const std::vector<std::uint32_t>& labels, std::size_t min_points);
+
+} // namespace hps

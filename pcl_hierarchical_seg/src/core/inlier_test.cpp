@@ -1,0 +1,118 @@
+#include <pcl_hierarchical_seg/core/geometric_refinement.h>
+#include <pcl_hierarchical_seg/core/inlier_test.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace hps {
+
+namespace {
+/// Share of the weight within the distance tolerance and with agreeing normals; stops as
+/// soon as either share is known to fall short.
+bool
+explains(const Primitive& primitive, const PointSubset& all, const InlierTestOptions& options,
+         InlierTestResult& r)
+{
+  const double tol =
+      std::max(options.distance_factor * options.noise_level, options.distance_floor);
+  const double cos_tol = std::cos(options.max_normal_angle);
+  const double total = weightSum(all);
+  const double max_far = (1 - options.inlier_fraction) * total;
+  const double max_bent = (1 - options.normal_fraction) * total;
+  double far = 0, bent = 0;
+  const bool normals = all.hasNormals();
+  bool ok = true;
+  for (std::size_t i = 0; i < all.size && ok; ++i) {
+    const Eigen::Vector3d& p = all.position(i);
+    const double w = all.weight(i);
+    if (distance(primitive, p) > tol)
+      far += w;
+    if (normals && std::abs(normalAt(primitive, p).dot(all.normal(i))) < cos_tol)
+      bent += w;
+    ok = far <= max_far && bent <= max_bent;
+  }
+  r.inlier_fraction = 1 - far / total;
+  r.normal_fraction = 1 - bent / total;
+  return ok;
+}
+} // namespace
+
+InlierTestResult
+testInliers(const PointData& data, const PointIndex* points, std::size_t count,
+            const InlierTestOptions& options)
+{
+  InlierTestResult r;
+  if (count < 3) {
+    r.explained = true;
+    r.inlier_fraction = r.normal_fraction = 1;
+    return r;
+  }
+  const PointSubset all = PointSubset::of(data, points, count);
+  std::vector<PointIndex> strided;
+  PointSubset fit_points = all;
+  if (count > options.fit_points) {
+    strided.reserve(options.fit_points + 1);
+    const double step = static_cast<double>(count) / static_cast<double>(options.fit_points);
+    for (std::size_t i = 0; i < options.fit_points; ++i)
+      strided.push_back(points[static_cast<std::size_t>(i * step)]);
+    fit_points = all.withIndices(strided.data(), strided.size());
+  }
+  // First the closed-form fit (fast); only a set it fails to explain gets the geometric
+  // polish and a second look, since the closed forms take their axes from noisy normals.
+  SegmentFitOptions quick = options.fit;
+  quick.geometric_refinement = false;
+  r.fit = fitSegment(fit_points, quick);
+  if (r.fit.ok() && explains(r.fit.primitive, all, options, r)) {
+    r.explained = true;
+    return r;
+  }
+  if (!options.fit.geometric_refinement || !r.fit.ok())
+    return r;
+  r.fit.residual = refineGeometrically(r.fit.primitive, fit_points);
+  r.explained = explains(r.fit.primitive, all, options, r);
+  return r;
+}
+
+} // namespace hps
+
+#include <omp.h>
+
+namespace hps {
+
+std::vector<NodeId>
+cutByInlierTest(const ClusterTree& tree, const PointData& data,
+                const InlierTestOptions& options, int threads)
+{
+  std::vector<NodeId> cut;
+  if (tree.empty())
+    return cut;
+  const int nthreads = threads > 0 ? threads : omp_get_max_threads();
+  std::vector<NodeId> frontier = { tree.root() }, next;
+  std::vector<char> explained;
+  while (!frontier.empty()) {
+    explained.assign(frontier.size(), 0);
+#pragma omp parallel for schedule(dynamic) num_threads(nthreads)
+    for (std::size_t i = 0; i < frontier.size(); ++i) {
+      const NodeId n = frontier[i];
+      const PointSpan pts = tree.points(n);
+      explained[i] =
+          tree.isLeaf(n) || testInliers(data, pts.begin(), pts.size(), options).explained;
+    }
+    next.clear();
+    for (std::size_t i = 0; i < frontier.size(); ++i) {
+      if (explained[i]) {
+        cut.push_back(frontier[i]);
+      } else {
+        const auto kids = tree.children(frontier[i]);
+        next.push_back(kids[0]);
+        next.push_back(kids[1]);
+      }
+    }
+    frontier.swap(next);
+  }
+  std::sort(cut.begin(), cut.end());
+  return cut;
+}
+
+} // namespace hps

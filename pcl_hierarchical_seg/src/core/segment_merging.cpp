@@ -1,0 +1,110 @@
+#include <pcl_hierarchical_seg/core/segment_merging.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+namespace hps {
+
+namespace {
+std::uint32_t
+labelCount(const std::vector<std::uint32_t>& labels)
+{
+  std::uint32_t count = 0;
+  for (std::uint32_t l : labels)
+    if (l != kUnlabelled)
+      count = std::max(count, l + 1);
+  return count;
+}
+} // namespace
+
+std::size_t
+mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
+                         std::vector<std::uint32_t>& labels, const InlierTestOptions& options)
+{
+  const std::uint32_t count = labelCount(labels);
+  std::vector<std::vector<PointIndex>> members(count);
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    if (labels[p] != kUnlabelled)
+      members[labels[p]].push_back(static_cast<PointIndex>(p));
+  // Shared boundary lengths: arcs of U between two segments.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> shared;
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
+      if (labels[p] != labels[*q] && labels[p] != kUnlabelled && labels[*q] != kUnlabelled)
+        ++shared[{ labels[p], labels[*q] }];
+  std::vector<std::vector<std::pair<std::size_t, std::uint32_t>>> neighbours(count);
+  for (const auto& [pair, arcs] : shared)
+    neighbours[pair.first].emplace_back(arcs, pair.second);
+
+  std::vector<std::uint32_t> owner(count); // union-find of joined labels
+  std::iota(owner.begin(), owner.end(), 0);
+  auto find = [&](std::uint32_t l) {
+    while (owner[l] != l)
+      l = owner[l] = owner[owner[l]];
+    return l;
+  };
+
+  std::size_t joins = 0;
+  std::vector<PointIndex> joined;
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<std::uint32_t> order;
+    for (std::uint32_t l = 0; l < count; ++l)
+      if (find(l) == l && !members[l].empty())
+        order.push_back(l);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return std::make_pair(members[a].size(), a) < std::make_pair(members[b].size(), b);
+    });
+    for (std::uint32_t a : order) {
+      if (find(a) != a)
+        continue;
+      // Current neighbours of a, with the shared boundary summed over joined labels.
+      std::map<std::uint32_t, std::size_t> around;
+      for (std::uint32_t l = 0; l < count; ++l)
+        if (find(l) == a)
+          for (const auto& [arcs, other] : neighbours[l])
+            if (find(other) != a)
+              around[find(other)] += arcs;
+      std::vector<std::pair<std::size_t, std::uint32_t>> ranked;
+      for (const auto& [other, arcs] : around)
+        ranked.emplace_back(arcs, other);
+      std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
+        return x.first != y.first ? x.first > y.first : x.second < y.second;
+      });
+      for (const auto& [arcs, b] : ranked) {
+        joined = members[a];
+        joined.insert(joined.end(), members[b].begin(), members[b].end());
+        if (!testInliers(data, joined.data(), joined.size(), options).explained)
+          continue;
+        const std::uint32_t keep = members[a].size() >= members[b].size() ? a : b;
+        const std::uint32_t gone = keep == a ? b : a;
+        owner[gone] = keep;
+        members[keep] = std::move(joined);
+        members[gone].clear();
+        ++joins;
+        changed = true;
+        break;
+      }
+    }
+  }
+  for (std::uint32_t& l : labels)
+    if (l != kUnlabelled)
+      l = find(l);
+  return joins;
+}
+
+std::vector<bool>
+smallSegments(const std::vector<std::uint32_t>& labels, std::size_t min_points)
+{
+  std::vector<std::size_t> size(labelCount(labels), 0);
+  for (std::uint32_t l : labels)
+    if (l != kUnlabelled)
+      ++size[l];
+  std::vector<bool> small(size.size());
+  for (std::size_t l = 0; l < size.size(); ++l)
+    small[l] = size[l] > 0 && size[l] < min_points;
+  return small;
+}
+
+} // namespace hps
