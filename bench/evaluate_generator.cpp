@@ -89,6 +89,10 @@ parse(int argc, char** argv)
       a.params.normal_fraction = std::stod(value());
     else if (k == "--min-segment")
       a.params.min_segment_points = std::stoul(value());
+    else if (k == "--normal-length")
+      a.params.normal_length = std::stod(value());
+    else if (k == "--no-sharpen")
+      a.params.sharpen_normals = false;
     else if (k == "--no-merge")
       a.params.merge_neighbours = false;
     else if (k == "--csv")

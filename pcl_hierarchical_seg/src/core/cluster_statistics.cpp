@@ -16,11 +16,12 @@ sampleRank(PointIndex index)
 }
 
 PlaneMoments
-PlaneMoments::ofPoint(const Eigen::Vector3d& p, double w)
+PlaneMoments::ofPoint(const Eigen::Vector3d& p, double w, const Eigen::Vector3d& n)
 {
   PlaneMoments m;
   m.weight = w;
   m.reference = p;
+  m.normals = w * n * n.transpose();
   return m;
 }
 
@@ -36,6 +37,7 @@ PlaneMoments::merged(const PlaneMoments& o) const
   m.first += o.first + o.weight * t;
   m.second += o.second + o.first * t.transpose() + t * o.first.transpose() +
               o.weight * t * t.transpose();
+  m.normals += o.normals;
   return m;
 }
 
@@ -50,6 +52,21 @@ PlaneMoments::planeResidual() const
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov, Eigen::EigenvaluesOnly);
   return std::max(0.0, eig.eigenvalues()(0));
+}
+
+double
+PlaneMoments::planeResidual(double normal_weight) const
+{
+  if (!(normal_weight > 0))
+    return planeResidual();
+  if (!(weight > 0))
+    return 0;
+  const Eigen::Matrix3d cov = second - first * first.transpose() / weight;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  const Eigen::Vector3d n = eig.eigenvectors().col(0);
+  const double bend = std::max(0.0, weight - n.dot(normals * n)); // sum w (1 - (n_i . n)^2)
+  return std::max(0.0, eig.eigenvalues()(0)) + normal_weight * bend;
 }
 
 Plane

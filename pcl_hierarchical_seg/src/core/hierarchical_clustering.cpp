@@ -87,7 +87,9 @@ public:
       const double w = data.weights.empty() ? 1.0 : data.weights[i];
       if (sampled_) {
         samples_[i] = { static_cast<PointIndex>(i) };
-        moments_[i] = PlaneMoments::ofPoint(data.positions[i], w);
+        moments_[i] = PlaneMoments::ofPoint(data.positions[i], w,
+                                            data.normals.empty() ? Eigen::Vector3d::Zero()
+                                                                 : data.normals[i]);
       } else {
         members_[i] = { static_cast<PointIndex>(i) };
       }
@@ -168,7 +170,7 @@ private:
       mergeSamples(samples_[a], samples_[b], capacity_, buffer);
       // The plane is exact from moments; the other types are fitted on the sample.
       if (types & maskOf(PrimitiveType::Plane)) {
-        plane_cost = moments_[a].merged(moments_[b]).planeResidual();
+        plane_cost = moments_[a].merged(moments_[b]).planeResidual(options_.normal_weight);
         types &= static_cast<PrimitiveMask>(~maskOf(PrimitiveType::Plane));
       }
     } else {
@@ -182,6 +184,10 @@ private:
       weight_scale = union_weight / weightSum(subset);
     PrimitiveFits fits;
     fitAllPrimitives(subset, types, fits);
+    if (options_.normal_weight > 0)
+      for (PrimitiveFit& f : fits)
+        if (f.ok())
+          f.residual += options_.normal_weight * weightedNormalResidual(f.primitive, subset);
     int best = lowestResidual(fits);
     double best_cost = best >= 0 ? fits[best].residual * weight_scale : 0;
     if (plane_cost >= 0 && (best < 0 || plane_cost <= best_cost)) {

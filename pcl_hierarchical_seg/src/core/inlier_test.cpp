@@ -1,4 +1,3 @@
-#include <pcl_hierarchical_seg/core/geometric_refinement.h>
 #include <pcl_hierarchical_seg/core/inlier_test.h>
 
 #include <algorithm>
@@ -67,10 +66,10 @@ testInliers(const PointData& data, const PointIndex* points, std::size_t count,
     r.explained = true;
     return r;
   }
-  if (!options.fit.geometric_refinement || !r.fit.ok())
+  if (!options.fit.geometric_refinement)
     return r;
-  r.fit.residual = refineGeometrically(r.fit.primitive, fit_points);
-  r.explained = explains(r.fit.primitive, all, options, r);
+  r.fit = fitSegment(fit_points, options.fit);
+  r.explained = r.fit.ok() && explains(r.fit.primitive, all, options, r);
   return r;
 }
 

@@ -1,5 +1,7 @@
 #include <pcl_hierarchical_seg/core/primitive.h>
 
+#include <algorithm>
+
 namespace hps {
 
 namespace {
@@ -108,6 +110,23 @@ weightedSquaredResidual(const Primitive& primitive, const PointSubset& points)
   // One dispatch for the whole loop, not one a point.
   return std::visit([&](const auto& shape) { return sumOfWeightedSquares(shape, points); },
                     primitive);
+}
+
+double
+weightedNormalResidual(const Primitive& primitive, const PointSubset& points)
+{
+  if (!points.hasNormals())
+    return 0;
+  return std::visit(
+      [&](const auto& shape) {
+        double sum = 0;
+        for (std::size_t i = 0; i < points.size; ++i) {
+          const double c = shape.normalAt(points.position(i)).dot(points.normal(i));
+          sum += points.weight(i) * std::max(0.0, 1.0 - c * c);
+        }
+        return sum;
+      },
+      primitive);
 }
 
 double

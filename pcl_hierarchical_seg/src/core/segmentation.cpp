@@ -8,17 +8,81 @@
 
 namespace hps {
 
+namespace {
+/// RMS distance of the points from their weighted centroid.
+double
+rmsExtent(const PointSubset& points)
+{
+  double w = 0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) {
+    w += points.weight(i);
+    c += points.weight(i) * points.position(i);
+  }
+  if (!(w > 0))
+    return 0;
+  c /= w;
+  double s = 0;
+  for (std::size_t i = 0; i < points.size; ++i)
+    s += points.weight(i) * (points.position(i) - c).squaredNorm();
+  return std::sqrt(s / w);
+}
+
+/// One fit: every type, each polished, then the selection.
 PrimitiveFit
-fitSegment(const PointSubset& points, const SegmentFitOptions& options)
+fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
 {
   PrimitiveFits fits;
   fitAllPrimitives(points, options.primitives, fits);
-  const int chosen = selectPrimitive(fits, weightSum(points), points.size, options.selection);
+  // Polish every candidate before choosing: the closed forms take their axes from noisy
+  // normals, and a torus whose closed form is poor can still be the only type that fits
+  // once polished, so choosing among unpolished residuals would pick the wrong type.
+  if (options.geometric_refinement)
+    for (PrimitiveFit& f : fits)
+      if (f.ok())
+        f.residual = refineGeometrically(f.primitive, points);
+  // Residuals below round-off must not decide the type: floor them at a tiny fraction of
+  // the segment's own size whatever the caller's floor.
+  PrimitiveSelectionOptions selection = options.selection;
+  selection.residual_floor = std::max(selection.residual_floor, 1e-7 * rmsExtent(points));
+  const int chosen = selectPrimitive(fits, weightSum(points), points.size, selection);
   if (chosen < 0)
     return PrimitiveFit{};
-  PrimitiveFit fit = fits[chosen];
-  if (options.geometric_refinement)
-    fit.residual = refineGeometrically(fit.primitive, points);
+  return fits[chosen];
+}
+
+} // namespace
+
+PrimitiveFit
+fitSegment(const PointSubset& points, const SegmentFitOptions& options)
+{
+  PrimitiveFit fit = fitSegmentOnce(points, options);
+  std::vector<double> d;
+  std::vector<PointIndex> kept;
+  for (int round = 0; round < options.trim_rounds && fit.ok(); ++round) {
+    d.resize(points.size);
+    for (std::size_t i = 0; i < points.size; ++i)
+      d[i] = distance(fit.primitive, points.position(i));
+    std::vector<double> sorted = d;
+    std::nth_element(sorted.begin(),
+                     sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                     sorted.end());
+    // 1.4826 * median estimates sigma of |N(0, sigma)|'s parent; trim beyond trim_factor of it.
+    const double limit = std::max(options.trim_factor * 1.4826 * sorted[sorted.size() / 2],
+                                  options.selection.residual_floor);
+    kept.clear();
+    for (std::size_t i = 0; i < points.size; ++i)
+      if (d[i] <= limit)
+        kept.push_back(static_cast<PointIndex>(points.index(i)));
+    if (kept.size() == points.size || kept.size() < minimumPoints(fit.type()))
+      break;
+    const PointSubset inliers = points.withIndices(kept.data(), kept.size());
+    PrimitiveFit trimmed = fitSegmentOnce(inliers, options);
+    if (!trimmed.ok())
+      break;
+    trimmed.residual = weightedSquaredResidual(trimmed.primitive, points);
+    fit = trimmed;
+  }
   return fit;
 }
 

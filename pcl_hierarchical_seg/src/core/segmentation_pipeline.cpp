@@ -1,11 +1,13 @@
 #include <pcl_hierarchical_seg/core/inlier_test.h>
 #include <pcl_hierarchical_seg/core/noise_estimation.h>
 #include <pcl_hierarchical_seg/core/normal_orientation.h>
+#include <pcl_hierarchical_seg/core/normal_sharpening.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace hps {
@@ -96,6 +98,14 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   NormalEstimate estimate = estimateNormals(g.data.positions, table, np);
   g.plane_residuals = std::move(estimate.plane_residuals);
   g.graph = symmetricKnnGraph(table, table.columnsFor(params.k_graph));
+  {
+    const std::size_t col = table.columnsFor(params.k_graph) - 1;
+    std::vector<double> d(n);
+    for (std::size_t i = 0; i < n; ++i)
+      d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[col]));
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(n / 2), d.end());
+    g.spacing = d[n / 2];
+  }
   if (input_normals) {
     if (input_normals->size() != n)
       throw std::invalid_argument(
@@ -108,6 +118,16 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
     t.normals += lap(clock);
   } else {
     g.data.normals = std::move(estimate.normals);
+    if (params.sharpen_normals) {
+      // The tolerance needs the noise level, which needs normals: a first estimate from the
+      // PCA normals is good enough (sharpening changes normals only near edges).
+      const double noise =
+          noiseLevel(quadricResiduals(g.data.positions, g.data.normals, table,
+                                      table.columnsFor(params.k_normals), params.threads));
+      sharpenNormals(g.data.positions, g.data.normals, g.plane_residuals, table,
+                     table.columnsFor(params.k_normals), std::max(2.0 * noise, 1e-6),
+                     params.threads);
+    }
     t.normals += lap(clock);
     orientNormals(g.data.positions, g.graph, g.data.normals);
     t.orientation += lap(clock);
@@ -137,6 +157,7 @@ clusterPoints(const PointGeometry& geometry, const SegmentationParameters& param
   options.cost_floor_rms = params.cost_floor; // the frame's diagonal is 1
   options.bbox_diagonal = 1.0;
   options.lazy_updates = params.lazy_updates;
+  options.normal_weight = std::pow(params.normal_length * geometry.spacing, 2);
   options.sample_size = params.sample_size;
   options.threads = params.threads;
   options.progress = progress;

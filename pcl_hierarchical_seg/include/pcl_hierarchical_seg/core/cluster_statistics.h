@@ -31,15 +31,21 @@ struct PlaneMoments
   Eigen::Vector3d reference = Eigen::Vector3d::Zero(); ///< a point inside the cluster
   Eigen::Vector3d first = Eigen::Vector3d::Zero();     ///< sum w (p - reference)
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();    ///< sum w (p - reference)(p - ...)^T
+  Eigen::Matrix3d normals = Eigen::Matrix3d::Zero();   ///< sum w n n^T (point normals)
 
   static PlaneMoments
-  ofPoint(const Eigen::Vector3d& p, double w);
+  ofPoint(const Eigen::Vector3d& p, double w,
+          const Eigen::Vector3d& n = Eigen::Vector3d::Zero());
   /// The moments of the union (expressed about this cluster's reference).
   PlaneMoments
   merged(const PlaneMoments& other) const;
   /// sum w d^2 to the least-squares plane (0 for fewer than 3 points' worth of spread).
   double
   planeResidual() const;
+  /// sum w (d^2 + normal_weight (1 - (n . n_plane)^2)) for the least-squares plane: the
+  /// residual with the normal term of ClusteringOptions::normal_weight.
+  double
+  planeResidual(double normal_weight) const;
   /// The least-squares plane itself (normal: the covariance's least eigenvector, turned to
   /// agree with `normal_hint` when it is not zero).
   Plane

@@ -32,6 +32,12 @@ struct ClusteringOptions
   /// decide the early order at random. Flooring makes those merges exact ties, broken by the
   /// deterministic rule of the queue (see buildClusterTree). Typically 1e-5 of the diagonal.
   double cost_floor_rms = 0;
+  /// Beyond the paper: Cost(e) also charges normal_weight (length^2) per unit of
+  /// sum w (1 - (n_i . n_primitive)^2), the disagreement of the point normals with the
+  /// primitive's. Early on, when clusters are a few noise levels across, positions cannot
+  /// tell a cluster that straddles a sharp edge from one that does not; normals can. 0: the
+  /// paper's cost.
+  double normal_weight = 0;
   /// The input's bounding-box diagonal, for ClusterTree::relativeRms(); 0: computed here.
   double bbox_diagonal = 0;
   /// Re-key the arcs of a new node lazily: each is queued with a lower bound of its cost

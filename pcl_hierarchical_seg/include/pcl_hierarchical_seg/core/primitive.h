@@ -77,6 +77,11 @@ normalAt(const Primitive& primitive, const Eigen::Vector3d& p);
 double
 weightedSquaredResidual(const Primitive& primitive, const PointSubset& points);
 
+/// sum_i w_i (1 - (n_i . normalAt(primitive, p_i))^2): how much the point normals disagree
+/// with the primitive's (unsigned; 0 without normals).
+double
+weightedNormalResidual(const Primitive& primitive, const PointSubset& points);
+
 /// sum_i w_i over the subset.
 double
 weightSum(const PointSubset& points);

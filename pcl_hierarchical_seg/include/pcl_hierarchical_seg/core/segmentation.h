@@ -19,8 +19,16 @@ struct SegmentFitOptions
   PrimitiveMask primitives = kAllPrimitives;
   /// Type selection (the simplest type that explains the segment, primitive_selection.h).
   PrimitiveSelectionOptions selection;
-  /// Polish the chosen primitive on the true geometric residual (geometric_refinement.h).
+  /// Polish the candidates on the true geometric residual before choosing
+  /// (geometric_refinement.h).
   bool geometric_refinement = true;
+  /// Trimmed refits: after a fit, the points farther than `trim_factor` times the median
+  /// distance (and beyond the selection's residual floor) are set aside and the fit is
+  /// repeated, this many times. A segment whose boundary still holds a few of its
+  /// neighbour's points (before Algorithm 2 has moved them) then gets its own primitive,
+  /// not a compromise. 0: plain least squares.
+  int trim_rounds = 1;
+  double trim_factor = 3.0;
 };
 
 struct Segment
@@ -38,7 +46,8 @@ struct Segmentation
   std::vector<Segment> segments;
 };
 
-/// Fits one segment's points: every enabled type, the selected one, then its polish.
+/// Fits one segment's points: every enabled type, each polished (when asked), then the
+/// simplest that explains them (selectPrimitive).
 PrimitiveFit
 fitSegment(const PointSubset& points, const SegmentFitOptions& options);
 

@@ -45,6 +45,8 @@ struct SegmentationParameters
   std::size_t k_normals = 20; ///< neighbours for normals and curvatures (20 clean, 40 noisy)
   NormalWeighting normal_weighting = NormalWeighting::GaussianPerPoint;
   bool splat_weights = false; ///< weight points by splat area, for uneven sampling (section 4)
+  /// Keep estimated normals from blurring across sharp edges (normal_sharpening.h).
+  bool sharpen_normals = true;
 
   // Algorithm 1.
   PrimitiveMask primitives = kAllPrimitives;
@@ -54,6 +56,10 @@ struct SegmentationParameters
   /// Algorithm 1 as printed.
   bool lazy_updates = true;
   std::size_t sample_size = 48;
+  /// The normal term of Cost(e) (ClusteringOptions::normal_weight), as a length in units of
+  /// the median distance to the k_graph-th neighbour: normal_weight = (normal_length *
+  /// that distance)^2. 0: the paper's cost.
+  double normal_length = 0;
 
   // The cut (section 3.2).
   CutMethod cut = CutMethod::InlierTest;
@@ -103,6 +109,8 @@ struct PointGeometry
   std::vector<double> plane_residuals;   ///< local plane RMS per point (frame units)
   std::vector<double> quadric_residuals; ///< local quadric RMS per point (noise_estimation.h)
   NeighbourGraph graph;                  ///< U
+  /// Median distance to the k_graph-th neighbour (frame units): the sampling scale.
+  double spacing = 0;
   /// Median local quadric residual: the noise level of the cloud, relative to the diagonal.
   double noise_level = 0;
 };
