@@ -3,12 +3,15 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# The headers use std::optional and std::variant: a consumer must compile them as C++17 at least,
+# whatever its own CMAKE_CXX_STANDARD says (this travels with the exported targets).
+target_compile_features(hps_core PUBLIC cxx_std_17)
+
 install(TARGETS hps_core hps_generator pcl_hierarchical_seg
   EXPORT pcl_hierarchical_segTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/pcl_hierarchical_seg/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT pcl_hierarchical_segTargets
