@@ -39,17 +39,18 @@ void
 printHelp()
 {
   const hps::SegmentationParameters d;
-  std::printf("Usage: hps_eval_fit4cad [options]\n"
-              "  --data DIR         the Fit4CAD clouds (default %s)\n"
-              "  --clouds A,B,...   only these clouds (default: every PCn in DIR)\n"
-              "  --cut C            inlier (default), first or skip (the epsilon cuts)\n"
-              "  --epsilon E        relative RMS of the epsilon cuts (default %g)\n"
-              "  --k-normals K      neighbours for normals and curvatures (default %zu)\n"
-              "  --k-graph K        neighbours of the graph U (default %zu)\n"
-              "  --threads N        OpenMP threads (default: all cores)\n"
-              "  --verbose          per ground-truth primitive: IoU and the matched type\n"
-              "  --csv FILE         one row per cloud\n",
-              defaultDataDir().c_str(), d.epsilon, d.k_normals, d.k_graph);
+  std::printf(
+      "Usage: hps_eval_fit4cad [options]\n"
+      "  --data DIR         the Fit4CAD clouds (default %s)\n"
+      "  --clouds A,B,...   only these clouds (default: every PCn in DIR)\n"
+      "  --cut C            inlier (default), first or skip (the epsilon cuts)\n"
+      "  --epsilon E        relative RMS of the epsilon cuts (default %g)\n"
+      "  --k-normals K      neighbours for normals and curvatures (default %zu)\n"
+      "  --k-graph K        neighbours of the graph U (default %zu)\n"
+      "  --threads N        OpenMP threads (default: all cores)\n"
+      "  --verbose          stage timings; per true primitive its IoU and matched type\n"
+      "  --csv FILE         one row per cloud\n",
+      defaultDataDir().c_str(), d.epsilon, d.k_normals, d.k_graph);
 }
 
 Args
@@ -142,6 +143,13 @@ main(int argc, char** argv)
           hps::scoreSegmentation(truth, found, cloud.points.size());
       std::printf("%-8s %7zu %5zu %5zu %7.3f %7.3f %7.2f\n", name.c_str(), cloud.points.size(),
                   truth.size(), found.size(), score.mean_iou, score.type_accuracy, sec);
+      if (args.verbose) {
+        const hps::StageTimings& t = r.timings;
+        std::printf("    seconds: knn %.2f normals %.2f orientation %.2f curvatures %.2f "
+                    "clustering %.2f cut %.2f refinement %.2f fitting %.2f; noise level %.2e\n",
+                    t.knn, t.normals, t.orientation, t.curvatures, t.clustering, t.cut,
+                    t.refinement, t.fitting, r.geometry.noise_level);
+      }
       if (args.verbose)
         for (std::size_t g = 0; g < truth.size(); ++g)
           std::printf("    Primitive%-3d %-9s %6zu points  IoU %.3f  matched %s\n",
