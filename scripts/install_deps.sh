@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs everything pcl_hierarchical_seg needs to build, test and run, from the distribution's
-# packages only (Debian 12 "bookworm"; Ubuntu with PCL >= 1.13, i.e. 23.04 or later).
+# packages only (Debian 12 "bookworm"; Ubuntu 24.04 has the same packages but is not tested).
 # Idempotent: when every package is present nothing is touched (no apt-get update, no root
 # needed); otherwise apt-get update runs once and only the missing packages are installed.
 # Usage: scripts/install_deps.sh        (as root, or as a user with sudo)
@@ -65,7 +65,7 @@ fi
 pcl_version=$(dpkg-query -W -f='${Version}' libpcl-dev)
 pcl_version=${pcl_version#*:}
 if dpkg --compare-versions "$pcl_version" lt 1.13; then
-  log "libpcl-dev is $pcl_version; pcl_hierarchical_seg needs PCL >= 1.13 (Debian 12, Ubuntu >= 23.04)"
+  log "libpcl-dev is $pcl_version; pcl_hierarchical_seg needs PCL >= 1.13 (Debian 12, Ubuntu 24.04)"
   exit 1
 fi
 log "PCL $pcl_version, $(cmake --version | head -1), $(g++ --version | head -1)"
