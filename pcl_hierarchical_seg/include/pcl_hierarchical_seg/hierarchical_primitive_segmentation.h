@@ -1,0 +1,399 @@
+#pragma once
+/// \file hierarchical_primitive_segmentation.h
+/// \brief pcl::HierarchicalPrimitiveSegmentation: the paper's method ("Hierarchical Structure
+/// Recovery of Point-Sampled Surfaces") behind the interface of pcl::RegionGrowing.
+
+#include <pcl_hierarchical_seg/segmentation_result.h>
+
+#include <pcl/PointIndices.h>
+#include <pcl/memory.h>
+#include <pcl/pcl_base.h>
+#include <pcl/pcl_macros.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/search.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pcl {
+
+/// Segments a point cloud into patches of planes, spheres, cylinders, cones and tori.
+///
+/// The k-NN table comes from setSearchMethod() (default a pcl::search::KdTree), then the core
+/// (namespace hps) estimates and orients the normals (unless setInputNormals() gives them),
+/// computes curvatures, builds the cluster tree of Algorithm 1, cuts it (CutMethod), runs
+/// Algorithm 2 and fits each segment's primitive. Computation is in double, in a frame
+/// centred on the bounding box of the segmented points in units of its diagonal, so the
+/// result does not depend on the cloud's position or unit; every relative quantity (epsilon,
+/// rms) is relative to that diagonal.
+///
+/// Points that are not finite (or whose normal is not, or is zero) are skipped: they get no
+/// segment. Outputs keep the input's numbering: clusters hold indices into the input cloud,
+/// the labelled and coloured clouds have one point per input point.
+///
+/// The geometry and the tree are kept between calls: extract() again after changing only
+/// the cut or refinement parameters (epsilon, cut method, segment count, inlier test,
+/// refinement, min_segment_points) re-cuts the same tree without redoing the k-NN search,
+/// normals or Algorithm 1. setInputCloud, setIndices, setSearchMethod, setInputNormals and the
+/// geometry parameters (k_graph, k_normals, normal weighting, splat weights, sharpening)
+/// recompute everything; the clustering parameters (primitive types, cost floor, lazy
+/// updates, sample size, normal length) recompute the tree. Changing a cloud or an index
+/// vector in place is not seen: call setInputCloud / setIndices again.
+///
+/// Not thread-safe: one object per thread (each run uses getNumberOfThreads() threads).
+///
+/// \code
+/// pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ> seg;
+/// seg.setInputCloud(cloud);
+/// std::vector<pcl::PointIndices> segments;
+/// seg.extract(segments);                     // largest segment first
+/// for (const auto& p : seg.getSegmentPrimitives())
+///   std::cout << hps::toString(p.type) << " " << p.size << "\n";
+/// \endcode
+template <typename PointT, typename NormalT = pcl::Normal>
+class HierarchicalPrimitiveSegmentation : public pcl::PCLBase<PointT>
+{
+public:
+  using Ptr = shared_ptr<HierarchicalPrimitiveSegmentation<PointT, NormalT>>;
+  using ConstPtr = shared_ptr<const HierarchicalPrimitiveSegmentation<PointT, NormalT>>;
+  using PointCloud = pcl::PointCloud<PointT>;
+  using PointCloudConstPtr = typename PointCloud::ConstPtr;
+  using Normals = pcl::PointCloud<NormalT>;
+  using NormalsConstPtr = typename Normals::ConstPtr;
+  using Search = pcl::search::Search<PointT>;
+  using SearchPtr = typename Search::Ptr;
+  using PointIndicesConstPtr = typename pcl::PCLBase<PointT>::PointIndicesConstPtr;
+  using ProgressCallback = SegmentationProgressCallback;
+
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+  using pcl::PCLBase<PointT>::initCompute;
+  using pcl::PCLBase<PointT>::deinitCompute;
+
+  HierarchicalPrimitiveSegmentation() = default;
+  ~HierarchicalPrimitiveSegmentation() override = default;
+
+  /// \name Inputs (each invalidates the cached geometry and tree)
+  /// \{
+  void
+  setInputCloud(const PointCloudConstPtr& cloud) override;
+  void
+  setIndices(const IndicesPtr& indices) override;
+  void
+  setIndices(const IndicesConstPtr& indices) override;
+  void
+  setIndices(const PointIndicesConstPtr& indices) override;
+  void
+  setIndices(std::size_t row_start, std::size_t col_start, std::size_t nb_rows,
+             std::size_t nb_cols) override;
+  /// The k-NN search; it is bound to the input cloud (setInputCloud with the valid indexed
+  /// points) at each geometry computation, as RegionGrowing does. Default (null): a
+  /// pcl::search::KdTree. Its queries must be safe to run concurrently.
+  void
+  setSearchMethod(const SearchPtr& search);
+  SearchPtr
+  getSearchMethod() const
+  {
+    return search_;
+  }
+  /// Normals, one per input point, used as given (their orientation too); null (default):
+  /// estimated and oriented by the core. Points whose normal is not finite or is zero are
+  /// skipped.
+  void
+  setInputNormals(const NormalsConstPtr& normals);
+  NormalsConstPtr
+  getInputNormals() const
+  {
+    return normals_;
+  }
+  /// \}
+
+  /// \name Parameters (validated: PCL_ERROR on a bad value, and extract() then fails)
+  /// \{
+  void
+  setParameters(const hps::SegmentationParameters& params);
+  const hps::SegmentationParameters&
+  getParameters() const
+  {
+    return params_;
+  }
+  /// Neighbours of the connectivity graph U (paper: 10).
+  void
+  setGraphNeighbours(std::size_t k)
+  {
+    setParameter(&hps::SegmentationParameters::k_graph, k, "setGraphNeighbours");
+  }
+  std::size_t
+  getGraphNeighbours() const
+  {
+    return params_.k_graph;
+  }
+  /// Neighbours for normals and curvatures (paper: 20 clean, up to 40 noisy).
+  void
+  setNormalNeighbours(std::size_t k)
+  {
+    setParameter(&hps::SegmentationParameters::k_normals, k, "setNormalNeighbours");
+  }
+  std::size_t
+  getNormalNeighbours() const
+  {
+    return params_.k_normals;
+  }
+  /// Relative RMS threshold of the two epsilon cuts (paper: 0.01 of the diagonal).
+  void
+  setEpsilon(double epsilon)
+  {
+    setParameter(&hps::SegmentationParameters::epsilon, epsilon, "setEpsilon");
+  }
+  double
+  getEpsilon() const
+  {
+    return params_.epsilon;
+  }
+  void
+  setCutMethod(hps::CutMethod method)
+  {
+    params_.cut = method; // valid with any segment count until extract() checks the pair
+  }
+  hps::CutMethod
+  getCutMethod() const
+  {
+    return params_.cut;
+  }
+  /// Segments of CutMethod::SegmentCount (>= 1).
+  void
+  setSegmentCount(std::size_t count)
+  {
+    setParameter(&hps::SegmentationParameters::segment_count, count, "setSegmentCount");
+  }
+  std::size_t
+  getSegmentCount() const
+  {
+    return params_.segment_count;
+  }
+  /// The primitive types the clustering and the fits may use (hps::maskOf bits).
+  void
+  setPrimitiveTypes(hps::PrimitiveMask mask)
+  {
+    setParameter(&hps::SegmentationParameters::primitives, mask, "setPrimitiveTypes");
+  }
+  void
+  setPrimitiveTypes(const std::vector<hps::PrimitiveType>& types);
+  hps::PrimitiveMask
+  getPrimitiveTypes() const
+  {
+    return params_.primitives;
+  }
+  /// Weight points by splat area, for uneven sampling (paper section 4).
+  void
+  setSplatWeighting(bool on)
+  {
+    params_.splat_weights = on;
+  }
+  bool
+  getSplatWeighting() const
+  {
+    return params_.splat_weights;
+  }
+  /// Algorithm 2 on the cut segments.
+  void
+  setRefinement(bool on)
+  {
+    params_.refine = on;
+  }
+  bool
+  getRefinement() const
+  {
+    return params_.refine;
+  }
+  /// Rounds of Algorithm 2 at most (paper: 4).
+  void
+  setRefinementRounds(int rounds)
+  {
+    setParameter(&hps::SegmentationParameters::refinement_rounds, rounds,
+                 "setRefinementRounds");
+  }
+  int
+  getRefinementRounds() const
+  {
+    return params_.refinement_rounds;
+  }
+  /// Segments with fewer points dissolve into their neighbours (0: keep all).
+  void
+  setMinSegmentPoints(std::size_t points)
+  {
+    params_.min_segment_points = points;
+  }
+  std::size_t
+  getMinSegmentPoints() const
+  {
+    return params_.min_segment_points;
+  }
+  /// OpenMP threads of every stage; <= 0: all cores. The result does not depend on it.
+  void
+  setNumberOfThreads(int threads)
+  {
+    params_.threads = threads;
+  }
+  int
+  getNumberOfThreads() const
+  {
+    return params_.threads;
+  }
+  /// Called with the stage ("knn", "geometry", "clustering", "segmentation") and the
+  /// fraction done, from the calling thread.
+  void
+  setProgressCallback(ProgressCallback callback)
+  {
+    progress_ = std::move(callback);
+  }
+  const ProgressCallback&
+  getProgressCallback() const
+  {
+    return progress_;
+  }
+  /// \}
+
+  /// Segments the cloud: one PointIndices per segment, largest first, indices into the input
+  /// cloud in ascending order. On misuse (no or empty cloud, fewer than 10 valid points, k
+  /// not smaller than the valid point count, bad parameters, normals of another size,
+  /// indices out of range) prints PCL_ERROR and leaves `clusters` and every result empty.
+  virtual void
+  extract(std::vector<pcl::PointIndices>& clusters);
+
+  /// Re-cuts into `count` segments (CutMethod::SegmentCount, kept in the parameters) and
+  /// extracts; cheap once the tree exists.
+  std::vector<pcl::PointIndices>
+  cutBySegmentCount(std::size_t count);
+
+  /// The points of a tree node (a region of section 6.1) after a LOCAL Algorithm 2: the node
+  /// becomes one cluster, and only it and the current segments adjacent to it take part, so
+  /// its boundary snaps to its primitive. Ascending input indices. The current segmentation
+  /// is not changed. False (and PCL_ERROR) without a result or for an unknown node.
+  bool
+  refineSelection(hps::NodeId node, pcl::Indices& indices) const;
+
+  /// The points of a tree node as ascending input indices (no refinement); false for an
+  /// unknown node or without a tree.
+  bool
+  segmentAtNode(hps::NodeId node, pcl::Indices& indices) const
+  {
+    return state_.nodeIndices(node, indices);
+  }
+  /// The leaf of an input point (start of a leaf-to-root walk, ClusterTree::pathToRoot), or
+  /// hps::kNoNode for a skipped point or without a tree.
+  hps::NodeId
+  getLeafOfPoint(pcl::index_t index) const
+  {
+    return state_.leafOf(index);
+  }
+  /// The segment holding an input point (as RegionGrowing::getSegmentFromPoint, from the last
+  /// extract()); empty when the point has none.
+  void
+  getSegmentFromPoint(pcl::index_t index, pcl::PointIndices& segment) const;
+
+  /// \name Results of the last extract() (empty after a failure)
+  /// \{
+  /// Per segment, in the order of extract()'s clusters.
+  const std::vector<SegmentPrimitive>&
+  getSegmentPrimitives() const
+  {
+    return state_.primitives();
+  }
+  /// The tree of Algorithm 1 over the valid points (tree point p is input point
+  /// getTreePointIndices()[p]); primitives in the frame (getFrame()).
+  const hps::ClusterTree&
+  getHierarchy() const
+  {
+    return state_.tree();
+  }
+  /// Input-cloud index of every tree point (ascending).
+  const pcl::Indices&
+  getTreePointIndices() const
+  {
+    return state_.rows();
+  }
+  /// Framed positions, oriented normals, curvatures (1/frame unit), U, noise level.
+  const hps::PointGeometry&
+  getPointGeometry() const
+  {
+    return state_.geometry();
+  }
+  /// The frame the core computed in (NormalisedFrame::toInput maps back).
+  const hps::NormalisedFrame&
+  getFrame() const
+  {
+    return state_.frame();
+  }
+  /// The core's segmentation: labels in tree point order, primitives in the frame.
+  const hps::Segmentation&
+  getSegmentation() const
+  {
+    return state_.segmentation();
+  }
+  /// Segment label per input point; hps::kUnlabelled (4294967295) for skipped points.
+  const std::vector<std::uint32_t>&
+  getPointLabels() const
+  {
+    return state_.labels();
+  }
+  /// One point per input point (same width, height, header), coloured by segment with
+  /// segmentColour(): pcl::GlasbeyLUT, BLACK for points without a segment. Null without a
+  /// result (as RegionGrowing).
+  pcl::PointCloud<pcl::PointXYZRGB>::Ptr
+  getColoredCloud() const;
+  /// One point per input point: its x y z and its segment label (hps::kUnlabelled for
+  /// skipped points). Null without a result.
+  pcl::PointCloud<pcl::PointXYZL>::Ptr
+  getLabelledCloud() const;
+  /// Seconds per stage of the last extract(); stages it did not have to redo are 0.
+  const hps::StageTimings&
+  getTimings() const
+  {
+    return state_.timings();
+  }
+  /// How many times the geometry (k-NN, normals, curvatures) / the tree were computed.
+  std::size_t
+  getGeometryComputationCount() const
+  {
+    return state_.geometryCount();
+  }
+  std::size_t
+  getTreeBuildCount() const
+  {
+    return state_.treeCount();
+  }
+  /// \}
+
+protected:
+  /// Gathers the valid points of the input into the state; false after PCL_ERROR.
+  bool
+  gatherPoints();
+
+  template <typename Member, typename Value>
+  void
+  setParameter(Member hps::SegmentationParameters::*member, Value value, const char* setter)
+  {
+    params_.*member = value;
+    hps::SegmentationParameters probe; // the value alone, against the defaults
+    probe.*member = value;
+    checkSegmentationParameters(probe, "HierarchicalPrimitiveSegmentation", setter);
+  }
+
+  SearchPtr search_;
+  NormalsConstPtr normals_;
+  hps::SegmentationParameters params_;
+  ProgressCallback progress_;
+  HierarchicalSegmentationState state_;
+
+public:
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+};
+
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl_hierarchical_seg/impl/hierarchical_primitive_segmentation.hpp>
+#endif
