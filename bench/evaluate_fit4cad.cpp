@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
+
 namespace {
 
 struct Args
@@ -27,13 +29,6 @@ struct Args
   bool verbose = false;
   std::string csv;
 };
-
-std::string
-defaultDataDir()
-{
-  const char* env = std::getenv("HPS_DATA_DIR");
-  return std::string(env ? env : HPS_DEFAULT_DATA_DIR) + "/fit4cad_train";
-}
 
 void
 printHelp()
@@ -50,30 +45,25 @@ printHelp()
       "  --threads N        OpenMP threads (default: all cores)\n"
       "  --verbose          stage timings; per true primitive its IoU and matched type\n"
       "  --csv FILE         one row per cloud\n",
-      defaultDataDir().c_str(), d.epsilon, d.k_normals, d.k_graph);
+      hps_bench::dataDir("fit4cad_train").c_str(), d.epsilon, d.k_normals, d.k_graph);
 }
 
 Args
 parse(int argc, char** argv)
 {
   Args a;
-  a.data = defaultDataDir();
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc)
-        throw std::invalid_argument(k + " needs a value");
-      return argv[++i];
-    };
-    if (k == "--data")
-      a.data = value();
-    else if (k == "--clouds") {
-      std::stringstream ss(value());
+  a.data = hps_bench::dataDir("fit4cad_train");
+  hps_bench::ArgReader r(argc, argv);
+  while (r.next()) {
+    if (r.is("--data"))
+      a.data = r.value();
+    else if (r.is("--clouds")) {
+      std::stringstream ss(r.value());
       for (std::string item; std::getline(ss, item, ',');)
         if (!item.empty())
           a.clouds.push_back(item);
-    } else if (k == "--cut") {
-      const std::string c = value();
+    } else if (r.is("--cut")) {
+      const std::string c = r.value();
       if (c == "inlier")
         a.params.cut = hps::CutMethod::InlierTest;
       else if (c == "first")
@@ -82,23 +72,23 @@ parse(int argc, char** argv)
         a.params.cut = hps::CutMethod::SkipViolatingMerges;
       else
         throw std::invalid_argument("unknown cut '" + c + "' (inlier, first or skip)");
-    } else if (k == "--epsilon")
-      a.params.epsilon = std::stod(value());
-    else if (k == "--k-normals")
-      a.params.k_normals = std::stoul(value());
-    else if (k == "--k-graph")
-      a.params.k_graph = std::stoul(value());
-    else if (k == "--threads")
-      a.params.threads = std::stoi(value());
-    else if (k == "--verbose")
+    } else if (r.is("--epsilon"))
+      a.params.epsilon = std::stod(r.value());
+    else if (r.is("--k-normals"))
+      a.params.k_normals = std::stoul(r.value());
+    else if (r.is("--k-graph"))
+      a.params.k_graph = std::stoul(r.value());
+    else if (r.is("--threads"))
+      a.params.threads = std::stoi(r.value());
+    else if (r.is("--verbose"))
       a.verbose = true;
-    else if (k == "--csv")
-      a.csv = value();
-    else if (k == "--help" || k == "-h") {
+    else if (r.is("--csv"))
+      a.csv = r.value();
+    else if (r.is("--help") || r.is("-h")) {
       printHelp();
       std::exit(0);
     } else
-      throw std::invalid_argument("unknown option " + k + " (see --help)");
+      r.unknown();
   }
   hps::validateParameters(a.params);
   if (a.clouds.empty())
@@ -115,14 +105,9 @@ main(int argc, char** argv)
 {
   try {
     const Args args = parse(argc, argv);
-    std::ofstream csv;
-    if (!args.csv.empty()) {
-      csv.open(args.csv);
-      if (!csv)
-        throw std::runtime_error("cannot write " + args.csv);
-      csv << "cloud,points,primitives_true,segments_found,miou,type_accuracy,"
-             "segment_type_accuracy,seconds\n";
-    }
+    std::ofstream csv = hps_bench::openCsv(
+        args.csv, "cloud,points,primitives_true,segments_found,miou,type_accuracy,"
+                  "segment_type_accuracy,seconds");
     std::printf("%-8s %7s %5s %5s %7s %7s %7s\n", "cloud", "points", "true", "found", "mIoU",
                 "type", "sec");
     double sum_iou = 0, sum_type = 0, sum_seconds = 0;
@@ -160,7 +145,8 @@ main(int argc, char** argv)
       if (csv)
         csv << name << ',' << cloud.points.size() << ',' << truth.size() << ',' << found.size()
             << ',' << score.mean_iou << ',' << score.type_accuracy << ','
-            << score.segment_type_accuracy << ',' << sec << '\n';
+            << score.segment_type_accuracy << ',' << sec << std::endl;
+      std::fflush(stdout); // long runs: show each cloud as it is done
       sum_iou += score.mean_iou;
       sum_type += score.type_accuracy;
       sum_seconds += sec;

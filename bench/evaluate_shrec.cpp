@@ -7,13 +7,11 @@
 //   hps_eval_shrec [--data DIR] [--k-normals K] [--variants N] [--fraction F] [--noise S]
 //                  [--seed K] [--no-sharpen] [--csv FILE] [--quiet]
 //
-// --variants N adds N altered copies of every cloud, each under a random rigid motion: odd
-// ones a random subset of a fraction F of the points, even ones the part of the cloud on one
-// side of a random plane (the same fraction: a partial primitive); --noise S adds Gaussian
-// noise of S times the diagonal to the copies. Seeds are fixed, so runs repeat exactly.
+// --variants N adds N altered copies of every cloud: odd ones a random subset of a fraction F
+// of the points, even ones the part of the cloud on one side of a random plane (the same
+// fraction: a partial primitive); --noise S adds Gaussian noise of S times the diagonal to
+// the copies. Seeds are fixed, so runs repeat exactly.
 #include <pcl_hierarchical_seg/core/dataset_readers.h>
-
-#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <chrono>
@@ -24,6 +22,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "bench_args.h"
 
 namespace {
 
@@ -39,121 +39,53 @@ struct Args
   bool quiet = false;
 };
 
-std::string
-defaultDataDir()
-{
-  const char* env = std::getenv("HPS_DATA_DIR");
-  return std::string(env ? env : HPS_DEFAULT_DATA_DIR) + "/shrec2022_train";
-}
-
 Args
 parse(int argc, char** argv)
 {
   Args a;
-  a.data = defaultDataDir();
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc)
-        throw std::invalid_argument(k + " needs a value");
-      return argv[++i];
-    };
-    if (k == "--data")
-      a.data = value();
-    else if (k == "--k-normals")
-      a.params.k_normals = std::stoul(value());
-    else if (k == "--variants")
-      a.variants = std::stoi(value());
-    else if (k == "--fraction")
-      a.fraction = std::stod(value());
-    else if (k == "--noise")
-      a.noise = std::stod(value());
-    else if (k == "--seed")
-      a.seed = std::stoull(value());
-    else if (k == "--no-sharpen")
+  a.data = hps_bench::dataDir("shrec2022_train");
+  hps_bench::ArgReader r(argc, argv);
+  while (r.next()) {
+    if (r.is("--data"))
+      a.data = r.value();
+    else if (r.is("--k-normals"))
+      a.params.k_normals = std::stoul(r.value());
+    else if (r.is("--variants"))
+      a.variants = std::stoi(r.value());
+    else if (r.is("--fraction"))
+      a.fraction = std::stod(r.value());
+    else if (r.is("--noise"))
+      a.noise = std::stod(r.value());
+    else if (r.is("--seed"))
+      a.seed = std::stoull(r.value());
+    else if (r.is("--no-sharpen"))
       a.params.sharpen_normals = false;
-    else if (k == "--csv")
-      a.csv = value();
-    else if (k == "--quiet")
+    else if (r.is("--csv"))
+      a.csv = r.value();
+    else if (r.is("--quiet"))
       a.quiet = true;
-    else if (k == "--help" || k == "-h") {
+    else if (r.is("--help") || r.is("-h")) {
       std::printf("Usage: hps_eval_shrec [--data DIR (default %s)] [--k-normals K (20)]\n"
                   "  [--variants N (0)] [--fraction F (0.5)] [--noise S (0)] [--seed K (1)]\n"
                   "  [--no-sharpen] [--csv FILE] [--quiet]\n",
-                  defaultDataDir().c_str());
+                  hps_bench::dataDir("shrec2022_train").c_str());
       std::exit(0);
     } else
-      throw std::invalid_argument("unknown option " + k);
+      r.unknown();
   }
   if (a.variants < 0 || !(a.fraction > 0 && a.fraction <= 1) || !(a.noise >= 0))
     throw std::invalid_argument("--variants must be >= 0, --fraction in (0, 1], --noise >= 0");
   return a;
 }
 
-/// x -> R x + t applied to a primitive.
-hps::Primitive
-moved(const hps::Primitive& primitive, const Eigen::Matrix3d& R, const Eigen::Vector3d& t)
-{
-  struct Map
-  {
-    const Eigen::Matrix3d& R;
-    const Eigen::Vector3d& t;
-    hps::Primitive
-    operator()(hps::Plane s) const
-    {
-      s.normal = R * s.normal;
-      s.d -= s.normal.dot(t);
-      return s;
-    }
-    hps::Primitive
-    operator()(hps::Sphere s) const
-    {
-      s.center = R * s.center + t;
-      return s;
-    }
-    hps::Primitive
-    operator()(hps::Cylinder s) const
-    {
-      s.axis_point = R * s.axis_point + t;
-      s.axis_dir = R * s.axis_dir;
-      return s;
-    }
-    hps::Primitive
-    operator()(hps::Cone s) const
-    {
-      s.apex = R * s.apex + t;
-      s.axis_dir = R * s.axis_dir;
-      return s;
-    }
-    hps::Primitive
-    operator()(hps::Torus s) const
-    {
-      s.center = R * s.center + t;
-      s.axis_dir = R * s.axis_dir;
-      return s;
-    }
-  };
-  return std::visit(Map{ R, t }, primitive);
-}
-
-/// Variant v >= 1 of a cloud (see the file comment); the truth moves with it.
-void
-makeVariant(int v, const Args& args, std::mt19937_64& rng, std::vector<Eigen::Vector3d>& cloud,
-            hps::Primitive& truth)
+/// Variant v >= 1 of a cloud (see the file comment). The truth does not change: rigid
+/// motions would only add round-off, since every stage works in the normalised frame.
+std::vector<Eigen::Vector3d>
+makeVariant(int v, const Args& args, std::mt19937_64& rng,
+            const std::vector<Eigen::Vector3d>& cloud)
 {
   std::normal_distribution<double> gauss(0, 1);
-  Eigen::Vector3d lo = cloud[0], hi = cloud[0], c = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : cloud) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-    c += p;
-  }
-  c /= static_cast<double>(cloud.size());
-  const double diagonal = (hi - lo).norm();
-  const Eigen::Quaterniond q(gauss(rng), gauss(rng), gauss(rng), gauss(rng));
-  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
-  const Eigen::Vector3d t(gauss(rng) * diagonal, gauss(rng) * diagonal, gauss(rng) * diagonal);
-
+  const hps::NormalisedFrame frame = hps::NormalisedFrame::of(cloud);
   const std::size_t keep =
       std::max<std::size_t>(30, static_cast<std::size_t>(args.fraction * cloud.size()));
   std::vector<std::size_t> order(cloud.size());
@@ -163,22 +95,18 @@ makeVariant(int v, const Args& args, std::mt19937_64& rng, std::vector<Eigen::Ve
     std::shuffle(order.begin(), order.end(), rng);
   } else {
     const Eigen::Vector3d u = Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return (cloud[a] - c).dot(u) > (cloud[b] - c).dot(u);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return (cloud[a] - frame.center).dot(u) > (cloud[b] - frame.center).dot(u);
     });
   }
   order.resize(std::min(keep, order.size()));
   std::sort(order.begin(), order.end());
   std::vector<Eigen::Vector3d> out;
   out.reserve(order.size());
-  for (std::size_t i : order) {
-    Eigen::Vector3d p = R * cloud[i] + t;
-    if (args.noise > 0)
-      p += args.noise * diagonal * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
-    out.push_back(p);
-  }
-  cloud = std::move(out);
-  truth = moved(truth, R, t);
+  for (std::size_t i : order)
+    out.push_back(cloud[i] + args.noise * frame.scale *
+                                 Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)));
+  return out;
 }
 
 double
@@ -244,15 +172,11 @@ main(int argc, char** argv)
     const std::vector<int> ids = hps::listShrecClouds(args.data);
     if (ids.empty())
       throw std::runtime_error("no pointCloudN.txt + GTpointCloudN.txt pairs in " + args.data);
-    std::ofstream csv;
-    if (!args.csv.empty()) {
-      csv.open(args.csv);
-      if (!csv)
-        throw std::runtime_error("cannot write " + args.csv);
-      csv << "id,variant,points,type,status,radius_rel,minor_radius_rel,axis_deg,position_rel,"
-             "half_angle_deg,cf_radius_rel,cf_minor_radius_rel,cf_axis_deg,cf_position_rel,"
-             "cf_half_angle_deg,selected,seconds\n";
-    }
+    std::ofstream csv = hps_bench::openCsv(
+        args.csv,
+        "id,variant,points,type,status,radius_rel,minor_radius_rel,axis_deg,position_rel,"
+        "half_angle_deg,cf_radius_rel,cf_minor_radius_rel,cf_axis_deg,cf_position_rel,"
+        "cf_half_angle_deg,selected,seconds");
     if (!args.quiet)
       std::printf("%-6s %3s %6s %-9s %10s %10s %9s %10s %9s %-9s %6s\n", "cloud", "var",
                   "points", "type", "radius", "minor", "axis_deg", "position", "angle_deg",
@@ -271,12 +195,11 @@ main(int argc, char** argv)
           hps::readShrecGroundTruth(args.data + "/GTpointCloud" + n + ".txt", &original);
       std::mt19937_64 rng(args.seed * 1000003ULL + static_cast<unsigned long long>(id));
       for (int v = 0; v <= args.variants; ++v) {
-        std::vector<Eigen::Vector3d> cloud = original;
-        hps::Primitive truth = gt.primitive;
-        if (v > 0)
-          makeVariant(v, args, rng, cloud, truth);
+        const std::vector<Eigen::Vector3d> cloud =
+            v > 0 ? makeVariant(v, args, rng, original) : original;
         const auto t0 = std::chrono::steady_clock::now();
-        const hps::SinglePrimitiveFit r = hps::fitSinglePrimitive(cloud, truth, args.params);
+        const hps::SinglePrimitiveFit r =
+            hps::fitSinglePrimitive(cloud, gt.primitive, args.params);
         const double sec =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         total_seconds += sec;
