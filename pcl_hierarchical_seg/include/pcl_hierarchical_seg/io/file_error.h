@@ -1,0 +1,74 @@
+#pragma once
+/// \file file_error.h
+/// \brief The one exception the I/O functions throw for a bad file: which file, what is wrong;
+/// and atomic writes that report failure with it.
+
+#include <pcl_hierarchical_seg/generator/atomic_file.h>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace hps {
+
+/// A file that cannot be read or written as asked. what() is the one line
+/// "FILE: problem" (for example "scan.xyz: line 7: 'abc' is not a number"), ready to print
+/// after a program's prefix; file() and problem() give the two parts.
+class FileError : public std::runtime_error
+{
+public:
+  FileError(std::string file, std::string problem) :
+    std::runtime_error(file + ": " + problem), file_(std::move(file)),
+    problem_(std::move(problem))
+  {}
+
+  const std::string&
+  file() const
+  {
+    return file_;
+  }
+  const std::string&
+  problem() const
+  {
+    return problem_;
+  }
+
+private:
+  std::string file_;
+  std::string problem_;
+};
+
+/// generator::writeFileAtomically (a temporary next to `path`, renamed over it: `path` is
+/// complete or untouched), with failures as FileError.
+inline void
+writeFileAtomicallyOrThrow(const std::string& path,
+                           const std::function<void(const std::string&)>& write)
+{
+  try {
+    generator::writeFileAtomically(path, write);
+  } catch (const std::runtime_error& e) {
+    // writeFileAtomically says "cannot write 'PATH': why"; the FileError names the file.
+    std::string why = e.what();
+    const std::string prefix = "cannot write '" + path + "': ";
+    if (why.compare(0, prefix.size(), prefix) == 0)
+      why = why.substr(prefix.size());
+    throw FileError(path, "cannot write the file: " + why);
+  }
+}
+
+/// writeFileAtomicallyOrThrow for a text.
+inline void
+writeTextFileAtomicallyOrThrow(const std::string& path, const std::string& text)
+{
+  writeFileAtomicallyOrThrow(path, [&](const std::string& temporary) {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw std::runtime_error("cannot create the file");
+    out << text;
+    out.close();
+    if (!out)
+      throw std::runtime_error("writing failed (disk full?)");
+  });
+}
+
+} // namespace hps
