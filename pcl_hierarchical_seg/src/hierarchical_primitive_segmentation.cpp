@@ -7,10 +7,10 @@
 #include <pcl/point_types.h>
 
 // The point types users of the module are expected to have (not PCL's whole list: build time).
-PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZ)
-    PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZRGB)
-        PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZRGBA)
-            PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZI)
-                PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointNormal)
-                    PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZRGBNormal)
-                        PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZINormal)
+PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZ);
+PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZRGB);
+PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZRGBA);
+PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZI);
+PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointNormal);
+PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZRGBNormal);
+PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(pcl::PointXYZINormal);

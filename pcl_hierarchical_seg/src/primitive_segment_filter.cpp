@@ -5,10 +5,10 @@
 
 // The point types of HierarchicalPrimitiveSegmentation
 // (hierarchical_primitive_segmentation.cpp).
-PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZ)
-    PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZRGB)
-        PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZRGBA)
-            PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZI)
-                PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointNormal)
-                    PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZRGBNormal)
-                        PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZINormal)
+PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZ);
+PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZRGB);
+PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZRGBA);
+PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZI);
+PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointNormal);
+PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZRGBNormal);
+PCL_INSTANTIATE_PrimitiveSegmentFilter(pcl::PointXYZINormal);

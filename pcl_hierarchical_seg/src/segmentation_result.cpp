@@ -12,14 +12,11 @@
 namespace pcl {
 
 namespace {
-/// Seconds since `start`, and restarts it.
+/// Seconds since `start`.
 double
-lap(std::chrono::steady_clock::time_point& start)
+secondsSince(std::chrono::steady_clock::time_point start)
 {
-  const auto now = std::chrono::steady_clock::now();
-  const double s = std::chrono::duration<double>(now - start).count();
-  start = now;
-  return s;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 /// The parameters computePointGeometry reads (threads do not change its result).
@@ -114,7 +111,7 @@ HierarchicalSegmentationState::computeGeometry(const hps::SegmentationParameters
                                                const KnnFunction& knn,
                                                const SegmentationProgressCallback& progress)
 {
-  auto clock = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   report(progress, "knn", 0);
   hps::KnnTable table = knn(rows_, std::max(params.k_graph, params.k_normals));
   // The search ranked in the input's units; the core reads frame units. The distances are
@@ -124,7 +121,7 @@ HierarchicalSegmentationState::computeGeometry(const hps::SegmentationParameters
     for (std::size_t c = 0; c < table.k; ++c)
       table.sq_distances[i * table.k + c] =
           static_cast<float>((framed_[i] - framed_[table.row(i)[c]]).squaredNorm());
-  timings_.knn = lap(clock);
+  timings_.knn = secondsSince(start);
   report(progress, "knn", 1);
   report(progress, "geometry", 0);
   geometry_ = hps::computePointGeometry(framed_, frame_, table, params,
@@ -174,12 +171,12 @@ HierarchicalSegmentationState::run(const hps::SegmentationParameters& params,
     }
     if (!tree_valid_ || !sameTreeParameters(params, tree_params_)) {
       tree_valid_ = false;
-      auto clock = std::chrono::steady_clock::now();
+      const auto start = std::chrono::steady_clock::now();
       report(progress, "clustering", 0);
       tree_ = hps::clusterPoints(geometry_, params, [&](std::size_t done, std::size_t total) {
         report(progress, "clustering", total ? static_cast<double>(done) / total : 1.0);
       });
-      timings_.clustering = lap(clock);
+      timings_.clustering = secondsSince(start);
       report(progress, "clustering", 1);
       tree_params_ = params;
       tree_valid_ = true;

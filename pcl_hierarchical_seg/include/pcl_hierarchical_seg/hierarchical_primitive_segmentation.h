@@ -372,6 +372,12 @@ protected:
   bool
   gatherPoints();
 
+  /// One point per input point with its x y z, set_label(point, label) doing the rest; null
+  /// without a result.
+  template <typename PointOutT, typename SetLabel>
+  typename pcl::PointCloud<PointOutT>::Ptr
+  perInputPoint(SetLabel set_label) const;
+
   template <typename Member, typename Value>
   void
   setParameter(Member hps::SegmentationParameters::*member, Value value, const char* setter)

@@ -213,47 +213,42 @@ template <typename PointT, typename NormalT>
 pcl::PointCloud<pcl::PointXYZRGB>::Ptr
 HierarchicalPrimitiveSegmentation<PointT, NormalT>::getColoredCloud() const
 {
-  if (!state_.hasResult() || !input_ || state_.labels().size() != input_->size())
-    return nullptr;
-  pcl::PointCloud<pcl::PointXYZRGB>::Ptr out(new pcl::PointCloud<pcl::PointXYZRGB>);
-  out->header = input_->header;
-  out->resize(input_->size());
-  out->width = input_->width;
-  out->height = input_->height;
-  out->is_dense = input_->is_dense;
-  const auto& labels = state_.labels();
-  for (std::size_t i = 0; i < input_->size(); ++i) {
-    pcl::PointXYZRGB& q = (*out)[i];
-    q.x = (*input_)[i].x;
-    q.y = (*input_)[i].y;
-    q.z = (*input_)[i].z;
-    const pcl::RGB c = segmentColour(labels[i]);
+  return perInputPoint<pcl::PointXYZRGB>([](pcl::PointXYZRGB& q, std::uint32_t label) {
+    const pcl::RGB c = segmentColour(label);
     q.r = c.r;
     q.g = c.g;
     q.b = c.b;
-  }
-  return out;
+  });
 }
 
 template <typename PointT, typename NormalT>
 pcl::PointCloud<pcl::PointXYZL>::Ptr
 HierarchicalPrimitiveSegmentation<PointT, NormalT>::getLabelledCloud() const
 {
-  if (!state_.hasResult() || !input_ || state_.labels().size() != input_->size())
+  return perInputPoint<pcl::PointXYZL>(
+      [](pcl::PointXYZL& q, std::uint32_t label) { q.label = label; });
+}
+
+template <typename PointT, typename NormalT>
+template <typename PointOutT, typename SetLabel>
+typename pcl::PointCloud<PointOutT>::Ptr
+HierarchicalPrimitiveSegmentation<PointT, NormalT>::perInputPoint(SetLabel set_label) const
+{
+  const auto& labels = state_.labels();
+  if (!state_.hasResult() || !input_ || labels.size() != input_->size())
     return nullptr;
-  pcl::PointCloud<pcl::PointXYZL>::Ptr out(new pcl::PointCloud<pcl::PointXYZL>);
+  typename pcl::PointCloud<PointOutT>::Ptr out(new pcl::PointCloud<PointOutT>);
   out->header = input_->header;
   out->resize(input_->size());
   out->width = input_->width;
   out->height = input_->height;
   out->is_dense = input_->is_dense;
-  const auto& labels = state_.labels();
   for (std::size_t i = 0; i < input_->size(); ++i) {
-    pcl::PointXYZL& q = (*out)[i];
+    PointOutT& q = (*out)[i];
     q.x = (*input_)[i].x;
     q.y = (*input_)[i].y;
     q.z = (*input_)[i].z;
-    q.label = labels[i];
+    set_label(q, labels[i]);
   }
   return out;
 }
@@ -261,4 +256,4 @@ HierarchicalPrimitiveSegmentation<PointT, NormalT>::getLabelledCloud() const
 } // namespace pcl
 
 #define PCL_INSTANTIATE_HierarchicalPrimitiveSegmentation(T)                                   \
-  template class PCL_EXPORTS pcl::HierarchicalPrimitiveSegmentation<T, pcl::Normal>;
+  template class PCL_EXPORTS pcl::HierarchicalPrimitiveSegmentation<T, pcl::Normal>

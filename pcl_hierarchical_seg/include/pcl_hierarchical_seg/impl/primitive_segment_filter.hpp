@@ -84,4 +84,4 @@ PrimitiveSegmentFilter<PointT>::applyFilter(Indices& indices)
 } // namespace pcl
 
 #define PCL_INSTANTIATE_PrimitiveSegmentFilter(T)                                              \
-  template class PCL_EXPORTS pcl::PrimitiveSegmentFilter<T>;
+  template class PCL_EXPORTS pcl::PrimitiveSegmentFilter<T>
