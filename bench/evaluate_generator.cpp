@@ -91,6 +91,12 @@ parse(int argc, char** argv)
       a.params.min_segment_points = std::stoul(value());
     else if (k == "--normal-length")
       a.params.normal_length = std::stod(value());
+    else if (k == "--segment-cost")
+      a.params.segment_cost = std::stod(value());
+    else if (k == "--superpoints")
+      a.params.superpoint_radius = std::stod(value());
+    else if (k == "--superpoint-step")
+      a.params.superpoint_normal_step = std::stod(value());
     else if (k == "--no-sharpen")
       a.params.sharpen_normals = false;
     else if (k == "--no-merge")

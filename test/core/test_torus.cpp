@@ -55,6 +55,21 @@ TEST(TorusFit, RecoversAConcaveQuarterFillet)
   expectTorus(t, pose, R, r, R);
 }
 
+TEST(TorusFit, RecoversToriFromNormalsAlone)
+{
+  // The surface-of-revolution estimate: no curvatures needed, outer, saddle and concave.
+  std::mt19937_64 rng(55);
+  for (const bool inward : { false, true }) {
+    const Pose pose = randomPose(rng, 20);
+    Sample s = sampleTorus(pose, 9.0, 2.0, 2 * kPi, inward ? kPi : -1.2,
+                           inward ? 1.5 * kPi : 2.5, 400, rng, inward);
+    s.data.curvatures.clear();
+    hps::Torus t;
+    ASSERT_EQ(hps::fitTorus(s.all(), t), hps::FitStatus::Ok);
+    expectTorus(t, pose, 9.0, 2.0, 9.0);
+  }
+}
+
 TEST(TorusFit, NoisyResidualMatchesSigma)
 {
   std::mt19937_64 rng(53);
@@ -81,9 +96,12 @@ TEST(TorusFit, ReportsDegenerateInput)
             hps::FitStatus::Degenerate);
   EXPECT_EQ(hps::fitTorus(sampleCylinder(Pose(), 1, 2, 2 * kPi, 200, rng).all(), t),
             hps::FitStatus::Degenerate);
-  hps::PointData no_curvatures;
-  no_curvatures.positions = plane.data.positions;
-  no_curvatures.normals = plane.data.normals;
-  EXPECT_EQ(hps::fitTorus(hps::PointSubset::all(no_curvatures), t),
-            hps::FitStatus::MissingCurvatures);
+  hps::PointData no_normals;
+  no_normals.positions = plane.data.positions;
+  EXPECT_EQ(hps::fitTorus(hps::PointSubset::all(no_normals), t),
+            hps::FitStatus::MissingNormals);
+  // Without curvatures, a plane is still no torus (the revolution estimate alone).
+  hps::PointData no_curvatures = plane.data;
+  no_curvatures.curvatures.clear();
+  EXPECT_EQ(hps::fitTorus(hps::PointSubset::all(no_curvatures), t), hps::FitStatus::Degenerate);
 }

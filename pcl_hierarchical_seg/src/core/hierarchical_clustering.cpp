@@ -16,10 +16,10 @@ namespace {
 /// An arc of the current graph, as queued.
 struct QueuedArc
 {
-  bool bridge;
-  double cost;      ///< the cost, or (not fresh) a lower bound of it
-  float bend;       ///< tie-break: how much the two clusters' mean normals disagree
-  NodeId high, low; ///< the two end nodes, high > low
+  std::uint8_t tier; ///< 0 inside a superpoint, 1 an arc of U, 2 a bridge: lower goes first
+  double cost;       ///< the cost, or (not fresh) a lower bound of it
+  float bend;        ///< tie-break: how much the two clusters' mean normals disagree
+  NodeId high, low;  ///< the two end nodes, high > low
   PrimitiveType type;
   bool has_fit;
   bool fresh; ///< cost is the arc's true cost, not a lower bound
@@ -27,12 +27,12 @@ struct QueuedArc
   auto
   key() const
   {
-    return std::tie(bridge, cost, bend, high, low);
+    return std::tie(tier, cost, bend, high, low);
   }
 };
 
-/// Priority order: ordinary arcs before bridges, then cost, then the pair whose mean normals
-/// agree best, then the older pair.
+/// Priority order: arcs inside superpoints, then the other arcs of U, then bridges; within a
+/// tier by cost, then the pair whose mean normals agree best, then the older pair.
 struct Later
 {
   bool
@@ -42,11 +42,13 @@ struct Later
   }
 };
 
+constexpr std::uint8_t kSuperpointTier = 0, kGraphTier = 1, kBridgeTier = 2;
+
 struct Neighbour
 {
   NodeId node;
-  bool bridge;  ///< the only arcs between the two clusters are bridge arcs
-  double known; ///< the key the arc is queued with (its cost or a lower bound of it)
+  std::uint8_t tier; ///< the lowest tier of the arcs between the two clusters
+  double known;      ///< the key the arc is queued with (its cost or a lower bound of it)
 };
 
 /// Cost(e) of the union of two clusters, with the type that achieves it.
@@ -66,8 +68,10 @@ struct Scratch
 class Engine
 {
 public:
-  Engine(const PointData& data, const NeighbourGraph& graph, const ClusteringOptions& options) :
-    data_(data), options_(options), n_(data.size()), sampled_(options.sample_size > 0),
+  Engine(const PointData& data, const NeighbourGraph& graph, const ClusteringOptions& options,
+         const std::vector<std::uint32_t>* superpoints) :
+    data_(data),
+    options_(options), n_(data.size()), sampled_(options.sample_size > 0),
     capacity_(options.sample_size)
   {
     const std::size_t nodes = 2 * n_ - 1;
@@ -98,14 +102,16 @@ public:
       if (!data.normals.empty())
         normal_sum_[i] = w * data.normals[i];
       alive_[i] = true;
-      for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
-        adjacency_[i].push_back({ *j, false, 0.0 });
+      for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j) {
+        const bool inside = superpoints && (*superpoints)[i] == (*superpoints)[*j];
+        adjacency_[i].push_back({ *j, inside ? kSuperpointTier : kGraphTier, 0.0 });
+      }
     }
     std::vector<PointIndex> component;
     const std::size_t count = connectedComponents(graph, component);
     for (const auto& [i, j] : componentBridges(data.positions, component, count)) {
-      adjacency_[i].push_back({ j, true, 0.0 });
-      adjacency_[j].push_back({ i, true, 0.0 });
+      adjacency_[i].push_back({ j, kBridgeTier, 0.0 });
+      adjacency_[j].push_back({ i, kBridgeTier, 0.0 });
     }
     for (auto& list : adjacency_)
       std::sort(list.begin(), list.end(),
@@ -122,7 +128,7 @@ public:
     for (std::size_t i = 0; i < n_; ++i)
       for (const Neighbour& nb : adjacency_[i])
         if (nb.node > i)
-          queue_.push({ nb.bridge, 0.0, bend(nb.node, static_cast<NodeId>(i)), nb.node,
+          queue_.push({ nb.tier, 0.0, bend(nb.node, static_cast<NodeId>(i)), nb.node,
                         static_cast<NodeId>(i), PrimitiveType::Plane, false, true });
     std::vector<MergeRecord> merges;
     merges.reserve(n_ - 1);
@@ -257,7 +263,7 @@ private:
     record.left = arc.low;
     record.right = arc.high;
     record.cost = arc.cost;
-    record.bridge = arc.bridge;
+    record.bridge = arc.tier == kBridgeTier;
     count_[self] = count_[arc.low] + count_[arc.high];
     weight_[self] = weight_[arc.low] + weight_[arc.high];
     own_cost_[self] = arc.cost;
@@ -282,8 +288,8 @@ private:
     if (arc.has_fit)
       record.fit = nodeFit(self, arc.type);
 
-    // Adjacency: the union of both lists without the two ends; an arc stays a bridge only if
-    // it was a bridge from both sides. Its lower bound is the larger of the two parent arcs'
+    // Adjacency: the union of both lists without the two ends; an arc takes the lower tier of
+    // the arcs it replaces. Its lower bound is the larger of the two parent arcs'
     // keys. Every neighbour swaps the two dead ids for the new one (appended: ids grow, so
     // lists stay sorted).
     std::vector<Neighbour>& merged = adjacency_[self];
@@ -298,7 +304,7 @@ private:
       else if (ia == la.size() || lb[ib].node < la[ia].node)
         next = lb[ib++];
       else {
-        next = { la[ia].node, la[ia].bridge && lb[ib].bridge,
+        next = { la[ia].node, std::min(la[ia].tier, lb[ib].tier),
                  std::max(la[ia].known, lb[ib].known) };
         ++ia;
         ++ib;
@@ -318,12 +324,12 @@ private:
                                   return x.node == arc.low || x.node == arc.high;
                                 }),
                  list.end());
-      list.push_back({ self, nb.bridge, nb.known });
+      list.push_back({ self, nb.tier, nb.known });
     }
 
     if (options_.lazy_updates) {
       for (const Neighbour& nb : merged)
-        queue_.push({ nb.bridge, nb.known, bend(self, nb.node), self, nb.node,
+        queue_.push({ nb.tier, nb.known, bend(self, nb.node), self, nb.node,
                       PrimitiveType::Plane, false, false });
       return record;
     }
@@ -342,7 +348,7 @@ private:
     for (std::size_t k = 0; k < merged.size(); ++k) {
       merged[k].known = costs[k].cost;
       setKnown(merged[k].node, self, costs[k].cost);
-      queue_.push({ merged[k].bridge, costs[k].cost, bend(self, merged[k].node), self,
+      queue_.push({ merged[k].tier, costs[k].cost, bend(self, merged[k].node), self,
                     merged[k].node, costs[k].type, costs[k].has_fit, true });
     }
     return record;
@@ -388,6 +394,8 @@ buildClusterTree(const PointData& data, const NeighbourGraph& graph,
 {
   if (data.size() == 0)
     throw std::invalid_argument("buildClusterTree: the cloud is empty");
+  if (!options.superpoints.empty() && options.superpoints.size() != data.size())
+    throw std::invalid_argument("buildClusterTree: one superpoint label per point is needed");
   if (graph.size() != data.size())
     throw std::invalid_argument("buildClusterTree: the graph has " +
                                 std::to_string(graph.size()) + " vertices for " +
@@ -396,7 +404,9 @@ buildClusterTree(const PointData& data, const NeighbourGraph& graph,
       options.bbox_diagonal > 0 ? options.bbox_diagonal : boundingBoxDiagonal(data.positions);
   std::vector<MergeRecord> merges;
   if (data.size() > 1)
-    merges = Engine(data, graph, options).run();
+    merges = Engine(data, graph, options,
+                    options.superpoints.empty() ? nullptr : &options.superpoints)
+                 .run();
   return ClusterTree(data.size(), std::move(merges), data.weights,
                      diagonal > 0 ? diagonal : 1.0);
 }

@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/core/description_length.h>
 #include <pcl_hierarchical_seg/core/inlier_test.h>
 
 #include <algorithm>
@@ -36,6 +37,17 @@ explains(const Primitive& primitive, const PointSubset& all, const InlierTestOpt
   return ok;
 }
 } // namespace
+
+DescriptionLengthOptions
+descriptionLengthOptions(const InlierTestOptions& options)
+{
+  DescriptionLengthOptions d;
+  d.noise_level = options.noise_level;
+  d.noise_floor = options.distance_floor / options.distance_factor;
+  d.segment_cost = options.segment_cost;
+  d.fit = options.fit;
+  return d;
+}
 
 InlierTestResult
 testInliers(const PointData& data, const PointIndex* points, std::size_t count,
@@ -87,6 +99,7 @@ cutByInlierTest(const ClusterTree& tree, const PointData& data,
   if (tree.empty())
     return cut;
   const int nthreads = threads > 0 ? threads : omp_get_max_threads();
+  const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
   std::vector<NodeId> frontier = { tree.root() }, next;
   std::vector<char> explained;
   while (!frontier.empty()) {
@@ -95,8 +108,13 @@ cutByInlierTest(const ClusterTree& tree, const PointData& data,
     for (std::size_t i = 0; i < frontier.size(); ++i) {
       const NodeId n = frontier[i];
       const PointSpan pts = tree.points(n);
-      explained[i] =
-          tree.isLeaf(n) || testInliers(data, pts.begin(), pts.size(), options).explained;
+      bool ok = tree.isLeaf(n) || testInliers(data, pts.begin(), pts.size(), options).explained;
+      // An explained node still splits when its two children describe it better: the
+      // node's range holds the left child's points first.
+      if (ok && options.use_description_length && !tree.isLeaf(n) && pts.size() >= 16)
+        ok = !compareSplit(data, pts.begin(), pts.size(), tree.size(tree.children(n)[0]), mdl)
+                  .splitIsBetter();
+      explained[i] = ok;
     }
     next.clear();
     for (std::size_t i = 0; i < frontier.size(); ++i) {

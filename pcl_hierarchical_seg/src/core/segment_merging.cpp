@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/core/description_length.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 
 #include <algorithm>
@@ -45,6 +46,7 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
     return l;
   };
 
+  const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
   std::size_t joins = 0;
   std::vector<PointIndex> joined;
   for (bool changed = true; changed;) {
@@ -76,6 +78,10 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
         joined = members[a];
         joined.insert(joined.end(), members[b].begin(), members[b].end());
         if (!testInliers(data, joined.data(), joined.size(), options).explained)
+          continue;
+        if (options.use_description_length &&
+            compareSplit(data, joined.data(), joined.size(), members[a].size(), mdl)
+                .splitIsBetter())
           continue;
         const std::uint32_t keep = members[a].size() >= members[b].size() ? a : b;
         const std::uint32_t gone = keep == a ? b : a;

@@ -4,6 +4,7 @@
 #include <pcl_hierarchical_seg/core/normal_sharpening.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/core/superpoints.h>
 
 #include <algorithm>
 #include <chrono>
@@ -158,6 +159,15 @@ clusterPoints(const PointGeometry& geometry, const SegmentationParameters& param
   options.bbox_diagonal = 1.0;
   options.lazy_updates = params.lazy_updates;
   options.normal_weight = std::pow(params.normal_length * geometry.spacing, 2);
+  if (params.superpoint_radius > 0 && !geometry.data.normals.empty()) {
+    SuperpointOptions so;
+    so.max_radius = params.superpoint_radius * geometry.spacing;
+    so.max_normal_step = params.superpoint_normal_step * 3.14159265358979323846 / 180.0;
+    so.plane_tolerance = std::max(2.5 * geometry.noise_level, 0.05 * geometry.spacing);
+    so.max_size = params.superpoint_size;
+    options.superpoints = growSuperpoints(geometry.data.positions, geometry.data.normals,
+                                          geometry.graph, geometry.plane_residuals, so);
+  }
   options.sample_size = params.sample_size;
   options.threads = params.threads;
   options.progress = progress;
@@ -183,6 +193,8 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   test.inlier_fraction = params.inlier_fraction;
   test.max_normal_angle = params.max_normal_angle * 3.14159265358979323846 / 180.0;
   test.normal_fraction = params.normal_fraction;
+  test.use_description_length = params.segment_cost > 0;
+  test.segment_cost = params.segment_cost;
   test.fit = fit;
   std::vector<NodeId> cut;
   switch (params.cut) {

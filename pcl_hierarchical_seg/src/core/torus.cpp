@@ -1,6 +1,8 @@
 #include <pcl_hierarchical_seg/core/linear_algebra.h>
 #include <pcl_hierarchical_seg/core/torus.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <limits>
 
@@ -82,6 +84,68 @@ fitTorusWithOffset(const PointSubset& points, double offset, double extent, Toru
   return torus.center.allFinite() ? FitStatus::Ok : FitStatus::Degenerate;
 }
 
+/// Torus as a surface of revolution, from normals alone (beyond the paper): the normal line
+/// of every point of a surface of revolution meets the axis, which in Pluecker coordinates
+/// is the linear condition n . c_bar + ((p - o) x n) . c = 0 on the axis (c, c_bar)
+/// (Pottmann and Randrup 1998). The least-squares axis is the smallest eigenvector of a
+/// 3x3 Schur complement; the meridian profile (distance from the axis, height along it) of a
+/// torus is a circle, whose centre gives R and the centre's height and whose radius gives r.
+/// First-order only: no curvatures, which noise degrades far more than normals.
+FitStatus
+fitTorusAsRevolution(const PointSubset& points, Torus& torus)
+{
+  double sw = 0;
+  Eigen::Vector3d sp = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) {
+    sw += points.weight(i);
+    sp += points.weight(i) * points.position(i);
+  }
+  if (!(sw > 0))
+    return FitStatus::Degenerate;
+  const Eigen::Vector3d origin = sp / sw;
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero(), b = Eigen::Matrix3d::Zero(),
+                  c = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const double w = points.weight(i);
+    const Eigen::Vector3d& n = points.normal(i);
+    const Eigen::Vector3d m = (points.position(i) - origin).cross(n);
+    a.noalias() += w * m * m.transpose();
+    b.noalias() += w * m * n.transpose();
+    c.noalias() += w * n * n.transpose();
+  }
+  const SymmetricEigen3 ce = symmetricEigen3(c);
+  if (!(ce.values(0) > 1e-8 * ce.values(2)))
+    return FitStatus::Degenerate; // normals in one plane (a cylinder, a plane): no unique axis
+  const Eigen::Matrix3d c_inv =
+      ce.vectors * ce.values.cwiseInverse().asDiagonal() * ce.vectors.transpose();
+  const Eigen::Matrix3d schur = a - b * c_inv * b.transpose();
+  const SymmetricEigen3 se = symmetricEigen3(0.5 * (schur + schur.transpose()));
+  // A unique axis: one clearly least eigenvalue (a sphere leaves every direction through
+  // its centre equally good).
+  if (!(se.values(1) > 2.0 * std::max(se.values(0), 0.0)) || !(se.values(1) > 0))
+    return FitStatus::Degenerate;
+  const Eigen::Vector3d axis = se.vectors.col(0);
+  const Eigen::Vector3d moment = -c_inv * b.transpose() * axis;
+  const Eigen::Vector3d on_axis = origin + axis.cross(moment);
+  CircleFit2 profile;
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const Eigen::Vector3d v = points.position(i) - on_axis;
+    const double h = v.dot(axis);
+    profile.add(Eigen::Vector2d((v - h * axis).norm(), h), points.weight(i));
+  }
+  Eigen::Vector2d centre;
+  double minor = 0;
+  if (!profile.solve(centre, minor))
+    return FitStatus::Degenerate;
+  if (!(centre.x() > minor)) // ring tori only (see fitTorusWithOffset)
+    return FitStatus::Degenerate;
+  torus.center = on_axis + centre.y() * axis;
+  torus.axis_dir = axis;
+  torus.major_radius = centre.x();
+  torus.minor_radius = minor;
+  return torus.center.allFinite() ? FitStatus::Ok : FitStatus::Degenerate;
+}
+
 double
 torusResidual(const Torus& t, const PointSubset& points)
 {
@@ -131,10 +195,23 @@ fitTorus(const PointSubset& points, Torus& torus)
   constexpr double kMaxRadiusOverExtent = 100.0;
   if (!points.hasNormals())
     return FitStatus::MissingNormals;
-  if (!points.hasCurvatures())
-    return FitStatus::MissingCurvatures;
   if (points.size < 7)
     return FitStatus::TooFewPoints;
+  // Two estimates, the lower residual wins: the axis as that of a surface of revolution
+  // (normals only), and the paper's offset by the constant principal curvature (when
+  // curvatures are known).
+  FitStatus status = FitStatus::Degenerate;
+  double best = std::numeric_limits<double>::infinity();
+  {
+    Torus candidate;
+    if (fitTorusAsRevolution(points, candidate) == FitStatus::Ok) {
+      best = torusResidual(candidate, points);
+      torus = candidate;
+      status = FitStatus::Ok;
+    }
+  }
+  if (!points.hasCurvatures())
+    return status;
   // Weighted mean and variance of each principal curvature.
   double sw = 0, spp = 0;
   Eigen::Vector2d sk = Eigen::Vector2d::Zero(), skk = Eigen::Vector2d::Zero();
@@ -149,7 +226,7 @@ fitTorus(const PointSubset& points, Torus& torus)
     spp += w * points.position(i).squaredNorm();
   }
   if (!(sw > 0))
-    return FitStatus::Degenerate;
+    return status;
   const Eigen::Vector2d mean = sk / sw;
   // RMS distance of the points from their centroid: the patch's size.
   const double extent = std::sqrt(std::max(0.0, spp / sw - (sp / sw).squaredNorm()));
@@ -165,8 +242,6 @@ fitTorus(const PointSubset& points, Torus& torus)
                                                : std::numeric_limits<double>::infinity();
   }
   const int first = relative_spread(0) <= relative_spread(1) ? 0 : 1;
-  FitStatus status = FitStatus::Degenerate;
-  double best = std::numeric_limits<double>::infinity();
   for (int j : { first, 1 - first }) {
     // A curvature of ~0 is no generating circle. "~0" is judged against the size of the
     // patch: a generating circle a hundred times larger than the patch is a flat direction.

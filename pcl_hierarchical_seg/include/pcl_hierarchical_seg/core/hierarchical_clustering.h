@@ -38,6 +38,12 @@ struct ClusteringOptions
   /// tell a cluster that straddles a sharp edge from one that does not; normals can. 0: the
   /// paper's cost.
   double normal_weight = 0;
+  /// Beyond the paper (its own future work: "an initial segmentation that splits the input
+  /// properly"): one label per point of an over-segmentation into small edge-respecting
+  /// patches (superpoints.h). Arcs inside a patch are all contracted before any arc between
+  /// patches, so the arbitrary early merges (section 3.3) stay inside patches instead of
+  /// straddling edges. Empty: none.
+  std::vector<std::uint32_t> superpoints;
   /// The input's bounding-box diagonal, for ClusterTree::relativeRms(); 0: computed here.
   double bbox_diagonal = 0;
   /// Re-key the arcs of a new node lazily: each is queued with a lower bound of its cost

@@ -30,7 +30,18 @@ struct InlierTestOptions
   /// Fit on at most this many points (an even stride); the test itself reads every point.
   std::size_t fit_points = 512;
   SegmentFitOptions fit;
+  /// Also require that one primitive describes a set in fewer nats than two do
+  /// (description_length.h): cutByInlierTest splits an explained node whose two children
+  /// describe it better, mergeExplainedNeighbours joins only what one primitive describes
+  /// better. segment_cost: the nats charged per segment.
+  bool use_description_length = true;
+  double segment_cost = 20.0;
 };
+
+struct DescriptionLengthOptions;
+/// The description-length options that go with an inlier test (same noise, floor, fits).
+DescriptionLengthOptions
+descriptionLengthOptions(const InlierTestOptions& options);
 
 struct InlierTestResult
 {

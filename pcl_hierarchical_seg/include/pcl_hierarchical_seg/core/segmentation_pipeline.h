@@ -60,6 +60,11 @@ struct SegmentationParameters
   /// the median distance to the k_graph-th neighbour: normal_weight = (normal_length *
   /// that distance)^2. 0: the paper's cost.
   double normal_length = 0;
+  /// Superpoints (superpoints.h) as the tree's bottom level: radius in units of the
+  /// k_graph-th neighbour distance (0: off), the normal step in degrees and the largest size.
+  double superpoint_radius = 0;
+  double superpoint_normal_step = 12.0;
+  std::size_t superpoint_size = 64;
 
   // The cut (section 3.2).
   CutMethod cut = CutMethod::InlierTest;
@@ -77,6 +82,9 @@ struct SegmentationParameters
   double noise_level = 0;
   /// Join adjacent segments whose union passes the inlier test.
   bool merge_neighbours = true;
+  /// Compare one primitive with two by description length (description_length.h), with
+  /// this price per segment in nats; 0 or less: off.
+  double segment_cost = 20.0;
   /// Segments with fewer points dissolve into their neighbours (0: keep all).
   std::size_t min_segment_points = 20;
 

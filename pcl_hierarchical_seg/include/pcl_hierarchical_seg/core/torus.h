@@ -30,15 +30,22 @@ struct Torus
   normalAt(const Eigen::Vector3d& p) const;
 };
 
-/// Torus fit from normals and signed principal curvatures (paper section 4.4): the minor
-/// radius is the reciprocal of the principal curvature that varies least; moving every point
-/// by that signed radius against its normal lands on the circular axis, whose best plane
-/// gives the axis and whose best circle gives the centre and the major radius. Curvatures are
-/// positive where the surface bends away from the normal, so the offset is p - n / kappa
-/// (PAPER_NOTES: sections 2.1 and 4.4 disagree in sign; this convention makes 4.4 right).
-/// Fails (MissingNormals / MissingCurvatures) without those arrays, and (Degenerate) when
-/// the chosen curvature is ~0, the offset points do not span a circle, or the result would
-/// be a spindle torus (major <= minor radius: a doubled sphere that fits noise).
+/// Torus fit: two estimates, the one with the lower geometric residual returned.
+/// - The paper's (section 4.4), from normals and signed principal curvatures: the minor
+///   radius is the reciprocal of the principal curvature that varies least; moving every
+///   point by that signed radius against its normal lands on the circular axis, whose best
+///   plane gives the axis and whose best circle gives the centre and the major radius.
+///   Curvatures are positive where the surface bends away from the normal, so the offset is
+///   p - n / kappa (PAPER_NOTES: sections 2.1 and 4.4 disagree in sign; this convention makes
+///   4.4 right). Used when the subset has curvatures.
+/// - Beyond the paper, from normals alone: the axis of the surface of revolution whose
+///   normal lines it meets (a linear line complex, Pottmann and Randrup 1998), then a
+///   circle fitted to the meridian profile. Curvatures are second derivatives and noise
+///   spoils them first; on thin fillet bands this estimate is the better one.
+/// Fails (MissingNormals) without normals, and (Degenerate) when neither estimate is
+/// defined: zero curvature, offset points or normals not spanning a circle, no unique axis
+/// (a sphere, a cylinder), or a spindle torus (major <= minor radius: a doubled sphere that
+/// fits noise).
 FitStatus
 fitTorus(const PointSubset& points, Torus& torus);
 

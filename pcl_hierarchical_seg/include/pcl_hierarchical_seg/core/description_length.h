@@ -1,0 +1,54 @@
+#pragma once
+/// \file description_length.h
+/// \brief One primitive or two? A minimum-description-length comparison (beyond the paper).
+///
+/// At the noise level of a real scan, two faces at a shallow angle (a 20-degree bevel and the
+/// land beside it) are explained by one cylinder within a few noise levels, so a distance
+/// test alone merges them. What tells them apart is that two planes explain the points
+/// *better*, by more than their extra parameters can account for. The description length of
+/// a set explained by one primitive is, in nats,
+///   DL = SSR / (2 sigma^2) + (k + 1) / 2 * ln(n) + segment_cost,
+/// (Gaussian residuals of the measured noise sigma; k parameters and one label, each costing
+/// half a log of the count; a fixed price per segment), and a set is split when its parts'
+/// DLs sum to less.
+
+#include <pcl_hierarchical_seg/core/segmentation.h>
+
+namespace hps {
+
+struct DescriptionLengthOptions
+{
+  /// sigma: the cloud's noise level (length units), floored at `noise_floor`.
+  double noise_level = 0;
+  double noise_floor = 2.5e-4;
+  /// Nats charged per segment on top of its parameters (the boundary it needs, in effect).
+  double segment_cost = 20.0;
+  /// Fit on at most this many points (an even stride over the set).
+  std::size_t fit_points = 1024;
+  SegmentFitOptions fit;
+};
+
+/// DL of `count` points of total weight `weight` with residual `residual` by a `type`.
+double
+descriptionLength(double residual, std::size_t count, PrimitiveType type,
+                  const DescriptionLengthOptions& options);
+
+struct SplitComparison
+{
+  double whole = 0; ///< DL of one primitive for all
+  double parts = 0; ///< DL of one primitive for each part
+  bool
+  splitIsBetter() const
+  {
+    return parts < whole;
+  }
+};
+
+/// Compares one primitive for points[0, count) with one each for [0, split) and
+/// [split, count), all fitted (fitSegment) on the same strided sample. A part too small to
+/// fit makes the split lose.
+SplitComparison
+compareSplit(const PointData& data, const PointIndex* points, std::size_t count,
+             std::size_t split, const DescriptionLengthOptions& options);
+
+} // namespace hps
