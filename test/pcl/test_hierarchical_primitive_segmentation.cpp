@@ -41,7 +41,7 @@ hps::SegmentationParameters
 fastParameters()
 {
   // The cut is not what these tests are about, and the default inlier-test cut costs 10-30 s
-  // per cloud of a few thousand points (HEAD of 2024-12); the epsilon cut costs nothing.
+  // per cloud of a few thousand points (when this was written); the epsilon cut costs nothing.
   hps::SegmentationParameters params;
   params.cut = hps::CutMethod::SkipViolatingMerges;
   return params;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <numeric>
 #include <random>
+#include <string>
 #include <tuple>
 
 // Defined in test_hierarchical_primitive_segmentation.cpp.
@@ -83,12 +84,16 @@ TEST_P(Invariance, UnchangedByScaleOffsetAndNearlyByOrder)
 }
 
 // The default cut costs tens of seconds per cloud of 10000 points on plate_holes and
-// stepped_shaft (HEAD of 2024-12), so only the box runs it here.
+// stepped_shaft (when this was written), so only the box runs it here.
 INSTANTIATE_TEST_SUITE_P(Models, Invariance,
                          testing::Values(std::make_tuple("box", false),
                                          std::make_tuple("plate_holes", false),
                                          std::make_tuple("stepped_shaft", false),
-                                         std::make_tuple("box", true)));
+                                         std::make_tuple("box", true)),
+                         [](const testing::TestParamInfo<Invariance::ParamType>& info) {
+                           return std::string(std::get<0>(info.param)) +
+                                  (std::get<1>(info.param) ? "_defaults" : "_epsilon_cut");
+                         });
 
 TEST(InvarianceOfTheAdapter, SameResultAsTheCorePipeline)
 {
