@@ -1,7 +1,7 @@
 #include <pcl_hierarchical_seg/io/cloud_io.h>
+#include <pcl_hierarchical_seg/segmentation_result.h>
 
 #include <pcl/PCLPointCloud2.h>
-#include <pcl/common/colors.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
@@ -35,15 +35,6 @@ constexpr std::size_t kMaxHeaderLines = 10000;
 fail(const std::string& path, const std::string& problem)
 {
   throw FileError(path, problem);
-}
-
-std::string
-lowerExtension(const std::string& path)
-{
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
 }
 
 /// PCL reports its problems through its console; ours go into the FileError instead.
@@ -987,6 +978,15 @@ loadPly(const std::string& path, std::uintmax_t file_size)
 
 } // namespace
 
+std::string
+lowerCaseExtension(const std::string& path)
+{
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
 const std::vector<std::string>&
 cloudExtensions()
 {
@@ -1007,7 +1007,7 @@ loadCloud(const std::string& path)
     fail(path, "is a directory, not a file");
   if (!fs::is_regular_file(status))
     fail(path, "not a regular file");
-  const std::string ext = lowerExtension(path);
+  const std::string ext = lowerCaseExtension(path);
   const auto& known = cloudExtensions();
   if (std::find(known.begin(), known.end(), ext) == known.end())
     fail(path, (ext.empty() ? std::string("no extension") : "unknown extension '" + ext + "'") +
@@ -1066,8 +1066,8 @@ saveLabelledCloud(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>&
     std::uint32_t rgb = 0;
     if (!colours.empty()) {
       rgb = colours[i] & 0xFFFFFFu;
-    } else if (labels[i] != 0xFFFFFFFFu) {
-      const pcl::RGB c = pcl::GlasbeyLUT::at(labels[i] % pcl::GlasbeyLUT::size());
+    } else {
+      const pcl::RGB c = pcl::segmentColour(labels[i]); // the PCL class's colours
       rgb = (std::uint32_t{ c.r } << 16) | (std::uint32_t{ c.g } << 8) | c.b;
     }
     std::memcpy(p + 0, &points[i].x, 4);
@@ -1078,15 +1078,29 @@ saveLabelledCloud(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>&
   }
   writeFileAtomicallyOrThrow(path, [&](const std::string& temporary) {
     pcl::PCDWriter writer;
-    int status = 0;
-    {
-      SilencePclConsole quiet;
-      status = binary ? writer.writeBinary(temporary, blob)
-                      : writer.writeASCII(temporary, blob, Eigen::Vector4f::Zero(),
-                                          Eigen::Quaternionf::Identity(), 9);
+    const Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+    const Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+    if (!binary) {
+      int status = 0;
+      {
+        SilencePclConsole quiet;
+        status = writer.writeASCII(temporary, blob, origin, orientation, 9);
+      }
+      if (status < 0)
+        throw std::runtime_error("the PCD writer failed");
+      return;
     }
-    if (status < 0)
-      throw std::runtime_error("the PCD writer failed");
+    // PCL's binary writer for a PCLPointCloud2 sizes the file as a page plus the data, which
+    // leaves zero bytes after the points; the header and the body are written here instead.
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw std::runtime_error("cannot create the file");
+    out << writer.generateHeaderBinary(blob, origin, orientation) << "DATA binary\n";
+    out.write(reinterpret_cast<const char*>(blob.data.data()),
+              static_cast<std::streamsize>(blob.data.size()));
+    out.close();
+    if (!out)
+      throw std::runtime_error("writing failed (disk full?)");
   });
 }
 

@@ -487,6 +487,9 @@ TEST(CloudIoLabelled, FieldsOrderLabelsAndColours)
               std::string::npos);
     EXPECT_NE(bytes.find("\nPOINTS 30\n"), std::string::npos);
     EXPECT_NE(bytes.find(binary ? "\nDATA binary\n" : "\nDATA ascii\n"), std::string::npos);
+    if (binary) { // exactly the points after the header, nothing more
+      EXPECT_EQ(bytes.size() - (bytes.find("\nDATA binary\n") + 13), 30u * 20u);
+    }
     pcl::PointCloud<pcl::PointXYZRGBL> back;
     ASSERT_EQ(pcl::io::loadPCDFile(path, back), 0);
     ASSERT_EQ(back.size(), 30u);

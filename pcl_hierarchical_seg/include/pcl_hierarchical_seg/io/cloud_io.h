@@ -66,6 +66,10 @@ struct LoadedCloud
 const std::vector<std::string>&
 cloudExtensions();
 
+/// The extension of a path, lower case with the dot ("scan.PCD" gives ".pcd"; "" for none).
+std::string
+lowerCaseExtension(const std::string& path);
+
 /// Reads a point cloud; the format comes from the extension (see the file comment).
 /// \throws FileError naming the file and the problem: no such file, not a regular file, an
 ///         unknown extension, an unreadable or damaged header, a truncated body, no x/y/z
@@ -83,8 +87,9 @@ loadCloud(const std::string& path);
 /// point per input point in input order, with the input's width and height. Unassigned
 /// points carry the label kUnlabelled (4294967295).
 /// \param labels one per point.
-/// \param colours one per point, packed 0xRRGGBB; empty: pcl::GlasbeyLUT by label
-///        (label % size), black for unassigned points.
+/// \param colours one per point, packed 0xRRGGBB; empty: pcl::segmentColour(label), the
+///        colours of HierarchicalPrimitiveSegmentation::getColoredCloud() (pcl::GlasbeyLUT,
+///        black for unassigned points).
 /// \param binary binary PCD (default) or ASCII (9 significant digits: floats read back
 ///        exactly).
 /// The file is written to a temporary next to `path` and renamed over it, so `path` is left
