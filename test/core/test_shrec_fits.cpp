@@ -85,11 +85,11 @@ print(const ShrecCase& c, const hps::SinglePrimitiveFit& r)
 
 } // namespace
 
-// Noise-free clouds, the pipeline's defaults (k = 20). Measured here: the polish recovers
-// every parameter to round-off (<= 1e-13); the closed forms' largest errors are about half of
-// the bounds below (e.g. torus axis 0.027 degrees, cone apex 9.5e-4 of the diagonal); the
-// selection is right on all 15 (on 99 % of 205 copies with partial ones: hps_eval_shrec
-// --variants 40).
+// Noise-free clouds, the pipeline's defaults (k = 20). Measured here (commit 40434e4): the
+// polish recovers every parameter to round-off (<= 1e-13); the closed forms' largest errors
+// are about half of the bounds below (torus axis 0.19 degrees and major radius 5.4e-3, cone
+// axis 0.013 degrees and apex 9.5e-4 of the diagonal); the selection is right on all 15, and
+// on all 205 copies with partial ones (hps_eval_shrec --variants 40).
 TEST(ShrecFits, CleanTrainingClouds)
 {
   HPS_REQUIRE_DATA(dir, "shrec2022_train");
@@ -101,7 +101,7 @@ TEST(ShrecFits, CleanTrainingClouds)
     { 1e-10, 0, 0, 1e-10, 0 },                // sphere: algebraic fit, exact
     { 1e-4, 0, 0.02 * kDeg, 1e-4, 0 },        // cylinder
     { 0, 0, 0.05 * kDeg, 2e-3, 0.05 * kDeg }, // cone
-    { 5e-3, 5e-3, 0.05 * kDeg, 3e-3, 0 },     // torus
+    { 1e-2, 6e-3, 0.4 * kDeg, 5e-3, 0 },      // torus
   };
   const Bounds exact = { 1e-9, 1e-9, 1e-9, 1e-9, 1e-9 };
   int selected_right = 0;
@@ -119,17 +119,17 @@ TEST(ShrecFits, CleanTrainingClouds)
 }
 
 // The same clouds with Gaussian noise of 0.2 % of the diagonal on every coordinate (a fixed
-// seed), with k = 30 neighbours for normals and curvatures (the paper: 20 clean, up to 40
-// noisy). With the default k = 20 the torus closed form of pointCloud4124 (minor radius 18 %
-// of the diagonal) is ~53 degrees off and the polish cannot recover it: the selection then
-// says cylinder (docs/REAL_DATA.md).
+// seed), the pipeline's defaults (k = 20). The bounds are about twice the largest polished
+// errors measured here and near the 90th percentiles over 205 noisy copies, partial ones
+// included (hps_eval_shrec --variants 40 --noise 0.002; docs/REAL_DATA.md). Before the torus
+// closed form from normals alone (5bffd96), pointCloud4124's torus came out ~53 degrees off
+// at k = 20, beyond the polish's reach, and was selected as a cylinder.
 TEST(ShrecFits, NoisyTrainingClouds)
 {
   HPS_REQUIRE_DATA(dir, "shrec2022_train");
   std::vector<ShrecCase> cases = loadCases(dir);
   ASSERT_FALSE(cases.empty());
-  hps::SegmentationParameters params;
-  params.k_normals = 30;
+  const hps::SegmentationParameters params;
   std::mt19937_64 rng(2022);
   std::normal_distribution<double> gauss(0, 1);
   for (ShrecCase& c : cases) {
@@ -154,7 +154,7 @@ TEST(ShrecFits, NoisyTrainingClouds)
     expectWithin(r.errors, polished[static_cast<int>(c.truth.type)], "polished");
     selected_right += r.selected.ok() && r.selected.type() == c.truth.type;
   }
-  // Measured: right on all 15 here, on 93 % of 205 noisy copies that include partial ones
-  // (hps_eval_shrec --variants 40 --noise 0.002 --k-normals 30).
+  // Measured: right on all 15 here, on 95.6 % of the 205 noisy copies (all nine misses are
+  // half-space crops: cones taken for cylinders, tori for cylinders or cones).
   EXPECT_GE(selected_right, 0.9 * static_cast<double>(cases.size())) << "type selection";
 }
