@@ -46,7 +46,7 @@ if [[ -x $BIN_DIR/hps_segment ]]; then
   [[ -s $OUT_PCD && -s $OUT_JSON ]] || { log "hps_segment did not write $OUT_PCD and $OUT_JSON"; exit 1; }
   log "done. Outputs:"
   log "  segmented cloud: $(realpath "$OUT_PCD")"
-  log "  segments (primitives, coefficients, tree): $(realpath "$OUT_JSON")"
+  log "  segments (type, parameters, PCL coefficients of each): $(realpath "$OUT_JSON")"
   log "  look at it:      pcl_viewer $OUT_PCD"
   truth=${SAMPLE%.*}.json
   [[ -f $truth ]] && log "  ground truth of the sample: $(realpath "$truth")"
