@@ -21,23 +21,20 @@ labelCount(const std::vector<std::uint32_t>& labels)
 
 std::size_t
 mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
-                         std::vector<std::uint32_t>& labels, const InlierTestOptions& options)
+                         std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
+                         std::size_t min_points)
 {
   const std::uint32_t count = labelCount(labels);
   std::vector<std::vector<PointIndex>> members(count);
   for (std::size_t p = 0; p < labels.size(); ++p)
     if (labels[p] != kUnlabelled)
       members[labels[p]].push_back(static_cast<PointIndex>(p));
-  // Shared boundary lengths: arcs of U between two segments.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> shared;
+  // Shared boundary lengths (arcs of U between two segments), per segment.
+  std::vector<std::map<std::uint32_t, std::size_t>> around(count);
   for (std::size_t p = 0; p < labels.size(); ++p)
     for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
       if (labels[p] != labels[*q] && labels[p] != kUnlabelled && labels[*q] != kUnlabelled)
-        ++shared[{ labels[p], labels[*q] }];
-  std::vector<std::vector<std::pair<std::size_t, std::uint32_t>>> neighbours(count);
-  for (const auto& [pair, arcs] : shared)
-    neighbours[pair.first].emplace_back(arcs, pair.second);
-
+        ++around[labels[p]][labels[*q]];
   std::vector<std::uint32_t> owner(count); // union-find of joined labels
   std::iota(owner.begin(), owner.end(), 0);
   auto find = [&](std::uint32_t l) {
@@ -45,6 +42,8 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
       l = owner[l] = owner[owner[l]];
     return l;
   };
+  // A pair's last failed test, with both sides' sizes then: retried only after a change.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<std::size_t, std::size_t>> failed;
 
   const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
   std::size_t joins = 0;
@@ -53,7 +52,7 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
     changed = false;
     std::vector<std::uint32_t> order;
     for (std::uint32_t l = 0; l < count; ++l)
-      if (find(l) == l && !members[l].empty())
+      if (find(l) == l && members[l].size() >= std::max<std::size_t>(min_points, 1))
         order.push_back(l);
     std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
       return std::make_pair(members[a].size(), a) < std::make_pair(members[b].size(), b);
@@ -61,33 +60,50 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
     for (std::uint32_t a : order) {
       if (find(a) != a)
         continue;
-      // Current neighbours of a, with the shared boundary summed over joined labels.
-      std::map<std::uint32_t, std::size_t> around;
-      for (std::uint32_t l = 0; l < count; ++l)
-        if (find(l) == a)
-          for (const auto& [arcs, other] : neighbours[l])
-            if (find(other) != a)
-              around[find(other)] += arcs;
       std::vector<std::pair<std::size_t, std::uint32_t>> ranked;
-      for (const auto& [other, arcs] : around)
-        ranked.emplace_back(arcs, other);
+      for (const auto& [other, arcs] : around[a])
+        if (find(other) == other && other != a && members[other].size() >= min_points)
+          ranked.emplace_back(arcs, other);
       std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
         return x.first != y.first ? x.first > y.first : x.second < y.second;
       });
       for (const auto& [arcs, b] : ranked) {
+        const auto key = std::minmax(a, b);
+        const auto sizes =
+            std::make_pair(members[key.first].size(), members[key.second].size());
+        const auto it = failed.find(key);
+        if (it != failed.end() && it->second == sizes)
+          continue;
         joined = members[a];
         joined.insert(joined.end(), members[b].begin(), members[b].end());
-        if (!testInliers(data, joined.data(), joined.size(), options).explained)
+        bool ok = testInliers(data, joined.data(), joined.size(), options).explained;
+        if (ok && options.use_description_length)
+          ok = !compareSplit(data, joined.data(), joined.size(), members[a].size(), mdl)
+                    .splitIsBetter();
+        if (!ok) {
+          failed[key] = sizes;
           continue;
-        if (options.use_description_length &&
-            compareSplit(data, joined.data(), joined.size(), members[a].size(), mdl)
-                .splitIsBetter())
-          continue;
+        }
         const std::uint32_t keep = members[a].size() >= members[b].size() ? a : b;
         const std::uint32_t gone = keep == a ? b : a;
         owner[gone] = keep;
         members[keep] = std::move(joined);
         members[gone].clear();
+        // The kept segment's neighbours: both lists, without the two.
+        for (const auto& [other, n] : around[gone])
+          if (other != keep)
+            around[keep][other] += n;
+        around[keep].erase(gone);
+        around[gone].clear();
+        for (auto& list : around) {
+          const auto g = list.find(gone);
+          if (g != list.end()) {
+            const std::size_t n = g->second;
+            list.erase(g);
+            if (&list != &around[keep])
+              list[keep] += n;
+          }
+        }
         ++joins;
         changed = true;
         break;

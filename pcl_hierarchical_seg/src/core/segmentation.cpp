@@ -37,10 +37,15 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
   // Polish every candidate before choosing: the closed forms take their axes from noisy
   // normals, and a torus whose closed form is poor can still be the only type that fits
   // once polished, so choosing among unpolished residuals would pick the wrong type.
-  if (options.geometric_refinement)
+  // Candidates far worse than the best closed form (more than 10 times its residual) are
+  // not worth the polish: a polished primitive gains at most the bias of noisy normals.
+  if (options.geometric_refinement) {
+    const int best = lowestResidual(fits);
+    const double worth = best >= 0 ? 10 * fits[best].residual : 0;
     for (PrimitiveFit& f : fits)
-      if (f.ok())
+      if (f.ok() && f.residual <= worth)
         f.residual = refineGeometrically(f.primitive, points);
+  }
   // Residuals below round-off must not decide the type: floor them at a tiny fraction of
   // the segment's own size whatever the caller's floor.
   PrimitiveSelectionOptions selection = options.selection;

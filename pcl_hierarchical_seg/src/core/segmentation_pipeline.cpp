@@ -214,7 +214,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   std::vector<std::uint32_t> labels = labelsOfCut(tree, cut);
   const std::vector<std::uint32_t> cut_labels = labels;
   if (params.cut == CutMethod::InlierTest && params.merge_neighbours)
-    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test);
+    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
   t.cut += lap(clock);
 
   std::vector<bool> fragments;

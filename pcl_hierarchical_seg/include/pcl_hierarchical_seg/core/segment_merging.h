@@ -15,13 +15,17 @@
 
 namespace hps {
 
-/// Joins adjacent segments whose union passes the inlier test. Small segments are tried
-/// first, each with its neighbours in order of shared boundary (longest first); passes are
-/// repeated until one joins nothing. Labels are kept (a joined segment takes the label of
-/// the larger), so some labels may end up empty. Returns the number of joins.
+/// Joins adjacent segments whose union passes the inlier test (and, when the options ask,
+/// the description-length comparison). Small segments are tried first, each with its
+/// neighbours in order of shared boundary (longest first); passes are repeated until one
+/// joins nothing, and a pair that failed is tried again only once one side has changed.
+/// Segments with fewer than `min_points` points take no part (they are fragments, left to
+/// dissolve). Labels are kept (a joined segment takes the label of the larger), so some
+/// labels may end up empty. Returns the number of joins.
 std::size_t
 mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
-                         std::vector<std::uint32_t>& labels, const InlierTestOptions& options);
+                         std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
+                         std::size_t min_points = 0);
 
 /// Labels of segments with fewer than `min_points` points (candidates to dissolve).
 std::vector<bool>
