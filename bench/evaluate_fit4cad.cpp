@@ -1,7 +1,9 @@
 // Segmentation quality on the Fit4CAD training clouds (labelled CAD point clouds, no
 // normals): the whole pipeline (runSegmentationPipeline) per cloud, scored with Hungarian-
 // matched mIoU and type accuracy against the labels (segments overlap on shared edges). The
-// Fit4CAD table of docs/REAL_DATA.md comes from this tool (bench/fit4cad.sh).
+// Fit4CAD table of docs/REAL_DATA.md comes from this tool (bench/fit4cad.sh). The last column,
+// "joined", scores against the ground truth with the split faces of one surface joined
+// (joinSplitFaces).
 //
 //   hps_eval_fit4cad [--data DIR] [--clouds PC29,PC106,...] [--cut inlier|first|skip]
 //                    [--epsilon E] [--k-normals K] [--k-graph K] [--threads N] [--verbose]
@@ -107,10 +109,10 @@ main(int argc, char** argv)
     const Args args = parse(argc, argv);
     std::ofstream csv = hps_bench::openCsv(
         args.csv, "cloud,points,primitives_true,segments_found,miou,type_accuracy,"
-                  "segment_type_accuracy,seconds");
-    std::printf("%-8s %7s %5s %5s %7s %7s %7s\n", "cloud", "points", "true", "found", "mIoU",
-                "type", "sec");
-    double sum_iou = 0, sum_type = 0, sum_seconds = 0;
+                  "segment_type_accuracy,seconds,primitives_joined,miou_joined");
+    std::printf("%-8s %7s %5s %5s %7s %7s %7s %7s\n", "cloud", "points", "true", "found",
+                "mIoU", "type", "sec", "joined");
+    double sum_iou = 0, sum_type = 0, sum_seconds = 0, sum_joined = 0;
     for (const std::string& name : args.clouds) {
       const hps::Fit4CadCloud cloud = hps::readFit4Cad(args.data, name);
       const auto t0 = std::chrono::steady_clock::now();
@@ -126,8 +128,14 @@ main(int argc, char** argv)
           hps::segmentsFromLabels(r.segmentation.labels, found_types);
       const hps::SegmentationScore score =
           hps::scoreSegmentation(truth, found, cloud.points.size());
-      std::printf("%-8s %7zu %5zu %5zu %7.3f %7.3f %7.2f\n", name.c_str(), cloud.points.size(),
-                  truth.size(), found.size(), score.mean_iou, score.type_accuracy, sec);
+      // The same with the split faces of one surface joined (joinSplitFaces): what no
+      // segmentation can separate is not counted against it.
+      const std::vector<hps::LabelledSegment> joined = hps::joinSplitFaces(cloud);
+      const hps::SegmentationScore joined_score =
+          hps::scoreSegmentation(joined, found, cloud.points.size());
+      std::printf("%-8s %7zu %5zu %5zu %7.3f %7.3f %7.2f %7.3f\n", name.c_str(),
+                  cloud.points.size(), truth.size(), found.size(), score.mean_iou,
+                  score.type_accuracy, sec, joined_score.mean_iou);
       if (args.verbose) {
         const hps::StageTimings& t = r.timings;
         std::printf("    seconds: knn %.2f normals %.2f orientation %.2f curvatures %.2f "
@@ -145,15 +153,17 @@ main(int argc, char** argv)
       if (csv)
         csv << name << ',' << cloud.points.size() << ',' << truth.size() << ',' << found.size()
             << ',' << score.mean_iou << ',' << score.type_accuracy << ','
-            << score.segment_type_accuracy << ',' << sec << std::endl;
+            << score.segment_type_accuracy << ',' << sec << ',' << joined.size() << ','
+            << joined_score.mean_iou << std::endl;
       std::fflush(stdout); // long runs: show each cloud as it is done
       sum_iou += score.mean_iou;
+      sum_joined += joined_score.mean_iou;
       sum_type += score.type_accuracy;
       sum_seconds += sec;
     }
     const double n = static_cast<double>(args.clouds.size());
-    std::printf("%-8s %7s %5s %5s %7.3f %7.3f %7.2f\n", "MEAN", "", "", "", sum_iou / n,
-                sum_type / n, sum_seconds / n);
+    std::printf("%-8s %7s %5s %5s %7.3f %7.3f %7.2f %7.3f\n", "MEAN", "", "", "", sum_iou / n,
+                sum_type / n, sum_seconds / n, sum_joined / n);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hps_eval_fit4cad: %s\n", e.what());

@@ -273,6 +273,42 @@ TEST_F(DatasetReaders, Fit4CadErrors)
                     "expected ',' after the type");
 }
 
+TEST(JoinSplitFaces, JoinsTouchingFacesOfOneSurfaceOnly)
+{
+  // A grid on z = 0 cut into faces: A (x < 5) and B (x >= 5) touch; C is another face of the
+  // same plane far away; D touches A but is a different plane (z = 0 written as a plane
+  // through x: different coefficients); E is B's plane with coefficients scaled by -2.
+  hps::Fit4CadCloud c;
+  auto face = [&](int id, hps::PrimitiveType type, double x0, double x1,
+                  std::vector<double> coefficients) {
+    hps::Fit4CadPrimitive p;
+    p.id = id;
+    p.segment.type = type;
+    p.coefficients = std::move(coefficients);
+    for (double x = x0; x < x1; x += 1)
+      for (double y = 0; y < 3; y += 1) {
+        p.segment.points.push_back(static_cast<hps::PointIndex>(c.points.size()));
+        c.points.emplace_back(x, y, 0);
+      }
+    c.primitives.push_back(p);
+  };
+  face(1, hps::PrimitiveType::Plane, 0, 5, { 0, 0, 1, 0 });
+  face(2, hps::PrimitiveType::Plane, 5, 8, { 0, 0, 1, 0 });
+  face(3, hps::PrimitiveType::Plane, 50, 53, { 0, 0, 1, 0 });
+  face(4, hps::PrimitiveType::Plane, -3, 0, { 1e-3, 0, 1, 0 });
+  face(5, hps::PrimitiveType::Plane, 8, 10, { 0, 0, -2, 0 });
+  face(6, hps::PrimitiveType::Cylinder, 10, 12, { 0, 0, 1, 0, 0, 0, 0, 0, 0, 0 });
+  const std::vector<hps::LabelledSegment> joined = hps::joinSplitFaces(c);
+  ASSERT_EQ(joined.size(), 4u); // {1, 2, 5}, {3}, {4}, {6}
+  EXPECT_EQ(joined[0].points.size(), 15u + 9u + 6u);
+  EXPECT_TRUE(std::is_sorted(joined[0].points.begin(), joined[0].points.end()));
+  EXPECT_EQ(joined[1].points, c.primitives[2].segment.points);
+  EXPECT_EQ(joined[2].points, c.primitives[3].segment.points);
+  EXPECT_EQ(joined[3].type, hps::PrimitiveType::Cylinder);
+  // A gap smaller than the spacing joins nothing.
+  EXPECT_EQ(hps::joinSplitFaces(c, 0.5).size(), c.primitives.size());
+}
+
 TEST_F(DatasetReaders, Listings)
 {
   for (const char* n : { "PC10", "PC9", "PC120" }) {

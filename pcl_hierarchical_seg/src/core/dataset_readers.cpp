@@ -608,6 +608,81 @@ Fit4CadCloud::groundTruth() const
   return out;
 }
 
+namespace {
+/// Same coefficients up to a non-zero factor (either sign).
+bool
+sameImplicitSurface(const std::vector<double>& a, const std::vector<double>& b)
+{
+  if (a.size() != b.size() || a.empty())
+    return false;
+  const Eigen::Map<const Eigen::VectorXd> x(a.data(), static_cast<Eigen::Index>(a.size()));
+  const Eigen::Map<const Eigen::VectorXd> y(b.data(), static_cast<Eigen::Index>(b.size()));
+  const double nx = x.norm(), ny = y.norm();
+  if (!(nx > 0 && ny > 0))
+    return false;
+  const double d = std::min((x / nx - y / ny).norm(), (x / nx + y / ny).norm());
+  return d < 1e-6;
+}
+
+bool
+withinGap(const std::vector<Eigen::Vector3d>& points, const std::vector<PointIndex>& a,
+          const std::vector<PointIndex>& b, double max_gap)
+{
+  const double g2 = max_gap * max_gap;
+  for (PointIndex i : a)
+    for (PointIndex j : b)
+      if ((points[i] - points[j]).squaredNorm() <= g2)
+        return true;
+  return false;
+}
+
+std::size_t
+findRoot(std::vector<std::size_t>& parent, std::size_t i)
+{
+  while (parent[i] != i)
+    i = parent[i] = parent[parent[i]];
+  return i;
+}
+} // namespace
+
+std::vector<LabelledSegment>
+joinSplitFaces(const Fit4CadCloud& cloud, double max_gap)
+{
+  if (max_gap <= 0 && cloud.points.size() >= 2) {
+    const KnnTable table = computeKnnTable(cloud.points, 1);
+    std::vector<float> d = table.sq_distances;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    max_gap = 3.0 * std::sqrt(static_cast<double>(d[d.size() / 2]));
+  }
+  const std::vector<Fit4CadPrimitive>& prims = cloud.primitives;
+  std::vector<std::size_t> parent(prims.size());
+  for (std::size_t i = 0; i < parent.size(); ++i)
+    parent[i] = i;
+  for (std::size_t a = 0; a < prims.size(); ++a)
+    for (std::size_t b = a + 1; b < prims.size(); ++b)
+      if (prims[a].segment.type == prims[b].segment.type &&
+          findRoot(parent, a) != findRoot(parent, b) &&
+          sameImplicitSurface(prims[a].coefficients, prims[b].coefficients) &&
+          withinGap(cloud.points, prims[a].segment.points, prims[b].segment.points, max_gap))
+        parent[findRoot(parent, b)] = findRoot(parent, a);
+  std::vector<LabelledSegment> out;
+  std::vector<std::size_t> slot(prims.size(), prims.size());
+  for (std::size_t i = 0; i < prims.size(); ++i) {
+    const std::size_t root = findRoot(parent, i);
+    if (slot[root] == prims.size()) {
+      slot[root] = out.size();
+      out.push_back(LabelledSegment{ {}, prims[i].segment.type });
+    }
+    std::vector<PointIndex>& pts = out[slot[root]].points;
+    pts.insert(pts.end(), prims[i].segment.points.begin(), prims[i].segment.points.end());
+  }
+  for (LabelledSegment& s : out) {
+    std::sort(s.points.begin(), s.points.end());
+    s.points.erase(std::unique(s.points.begin(), s.points.end()), s.points.end());
+  }
+  return out;
+}
+
 Fit4CadCloud
 readFit4Cad(const std::string& dir, const std::string& name)
 {

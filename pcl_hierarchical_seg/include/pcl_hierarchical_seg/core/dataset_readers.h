@@ -159,6 +159,19 @@ struct Fit4CadCloud
   groundTruth() const;
 };
 
+/// The ground truth with the split faces of one surface joined. Fit4CAD labels B-rep faces,
+/// and CAD kernels cut one surface into several faces (a full cylinder or sphere into two
+/// halves along a seam): such faces have the same implicit equation and touch, with no
+/// geometric edge between them, so no segmentation can tell them apart. Two primitives are
+/// joined (transitively) when they have the same type, the same coefficients up to scale
+/// (relative difference < 1e-6) and some of their points are within `max_gap` of each other;
+/// faces of one surface that do not touch (two coplanar faces apart) stay separate. The type
+/// is kept, points are the union.
+/// \param max_gap in the cloud's units; <= 0: three times the median distance from a point to
+///        its nearest neighbour.
+std::vector<LabelledSegment>
+joinSplitFaces(const Fit4CadCloud& cloud, double max_gap = 0);
+
 /// Reads `<dir>/<name>.txt` (`Points:=[` then `[x, y, z],` per point, then `];`),
 /// `<dir>/<name>_primitives.txt` (`PrimitiveK:=[i j k ...];`, 1-based point indices) and
 /// `<dir>/<name>_implicit.txt` (`PrimitiveK :=[Type, [coefficients]];`). Statements may span
