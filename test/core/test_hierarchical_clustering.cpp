@@ -1,5 +1,6 @@
 // Tests of Algorithm 1 (core/hierarchical_clustering.h): the engine against a naive oracle
 // that recomputes every arc cost from scratch each step, determinism, components.
+#include <pcl_hierarchical_seg/core/cluster_statistics.h>
 #include <pcl_hierarchical_seg/core/component_bridges.h>
 #include <pcl_hierarchical_seg/core/hierarchical_clustering.h>
 #include <pcl_hierarchical_seg/core/primitive_selection.h>
@@ -42,7 +43,8 @@ struct Merge
   hps::NodeId low, high;
   double cost;
   bool bridge;
-  float bend; ///< the tie-break: 1 - cos of the angle between the mean normals, to 1e-6
+  float bend; ///< the tie-break: 1 - cos of the angle between the mean normals, to 1e-3
+  std::uint64_t far_anchor, near_anchor; ///< then the clusters' least place keys
 };
 
 float
@@ -55,7 +57,7 @@ bendOf(const hps::PointData& data, const std::set<hps::PointIndex>& a,
   for (hps::PointIndex p : b)
     nb += data.normals[p];
   const double d = 1.0 - na.dot(nb) / (na.norm() * nb.norm());
-  return static_cast<float>(std::round(std::max(0.0, d) * 1e6) * 1e-6);
+  return static_cast<float>(std::round(std::max(0.0, d) * 1e3) * 1e-3);
 }
 
 /// Algorithm 1 as printed, with nothing clever: every step recomputes the cost of every
@@ -74,6 +76,7 @@ naiveAlgorithmOne(const hps::PointData& data, const hps::NeighbourGraph& graph,
   std::vector<hps::PointIndex> component;
   const std::size_t count = hps::connectedComponents(graph, component);
   const auto bridges = hps::componentBridges(data.positions, component, count);
+  const std::vector<std::uint64_t> keys = hps::placeKeys(data.positions);
   std::vector<Merge> merges;
   hps::NodeId next = static_cast<hps::NodeId>(n);
   while (alive.size() > 1) {
@@ -99,10 +102,22 @@ naiveAlgorithmOne(const hps::PointData& data, const hps::NeighbourGraph& graph,
       double cost = t < 0 ? 0 : fits[t].residual;
       if (cost <= floor_rms * floor_rms * hps::weightSum(subset))
         cost = 0;
-      const Merge m{ ends.first, ends.second, cost, bridge,
-                     bendOf(data, alive[ends.first], alive[ends.second]) };
-      if (!found || std::tie(m.bridge, m.cost, m.bend, m.high, m.low) <
-                        std::tie(best.bridge, best.cost, best.bend, best.high, best.low)) {
+      std::uint64_t anchor_a = ~0ull, anchor_b = ~0ull;
+      for (hps::PointIndex p : alive[ends.first])
+        anchor_a = std::min(anchor_a, keys[p]);
+      for (hps::PointIndex p : alive[ends.second])
+        anchor_b = std::min(anchor_b, keys[p]);
+      const Merge m{ ends.first,
+                     ends.second,
+                     cost,
+                     bridge,
+                     bendOf(data, alive[ends.first], alive[ends.second]),
+                     std::max(anchor_a, anchor_b),
+                     std::min(anchor_a, anchor_b) };
+      if (!found ||
+          std::tie(m.bridge, m.cost, m.bend, m.far_anchor, m.near_anchor, m.high, m.low) <
+              std::tie(best.bridge, best.cost, best.bend, best.far_anchor, best.near_anchor,
+                       best.high, best.low)) {
         best = m;
         found = true;
       }

@@ -1,7 +1,9 @@
 #include <pcl_hierarchical_seg/core/boundary_refinement.h>
+#include <pcl_hierarchical_seg/core/cluster_statistics.h>
 
 #include <algorithm>
 #include <limits>
+#include <numeric>
 #include <omp.h>
 #include <optional>
 
@@ -32,6 +34,15 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
       label_count = std::max(label_count, l + 1);
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 
+  // Sweeps visit points in the order of their place (cluster_statistics.h), not of their
+  // indices: a point's move changes its neighbours' options, so the order matters, and it
+  // must not be the input's.
+  const std::vector<std::uint64_t> place = placeKeys(data.positions);
+  std::vector<PointIndex> sweep_order(n);
+  std::iota(sweep_order.begin(), sweep_order.end(), 0);
+  std::sort(sweep_order.begin(), sweep_order.end(), [&](PointIndex a, PointIndex b) {
+    return place[a] != place[b] ? place[a] < place[b] : a < b;
+  });
   std::vector<std::optional<Primitive>> primitive(label_count);
   std::vector<std::vector<PointIndex>> members(label_count);
   for (int round = 0; round < options.max_rounds; ++round) {
@@ -39,9 +50,9 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
     // 1. The best-fitting primitive of every cluster that may take part.
     for (auto& m : members)
       m.clear();
-    for (std::size_t p = 0; p < n; ++p)
-      if (isMovable(movable, labels[p]))
-        members[labels[p]].push_back(static_cast<PointIndex>(p));
+    for (const PointIndex p : sweep_order) // in place order: the fits' sums do not depend on
+      if (isMovable(movable, labels[p]))   // the input's order
+        members[labels[p]].push_back(p);
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
     for (std::size_t l = 0; l < label_count; ++l) {
       primitive[l].reset();
@@ -61,7 +72,7 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
     std::size_t moved_this_round = 0;
     for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
       std::size_t moved = 0;
-      for (std::size_t p = 0; p < n; ++p) {
+      for (const PointIndex p : sweep_order) {
         const std::uint32_t own = labels[p];
         if (!isMovable(movable, own))
           continue;

@@ -6,10 +6,35 @@
 
 namespace hps {
 
-std::uint64_t
-sampleRank(PointIndex index)
+std::vector<std::uint64_t>
+placeKeys(const std::vector<Eigen::Vector3d>& positions)
 {
-  std::uint64_t z = static_cast<std::uint64_t>(index) + 0x9E3779B97F4A7C15ull;
+  std::vector<std::uint64_t> keys(positions.size(), 0);
+  if (positions.empty())
+    return keys;
+  Eigen::Vector3d lo = positions.front(), hi = positions.front();
+  for (const Eigen::Vector3d& p : positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double diagonal = (hi - lo).norm();
+  const double scale = diagonal > 0 ? static_cast<double>(1u << 20) / diagonal : 0.0;
+  constexpr std::uint64_t kMax = (1u << 20) - 1;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const Eigen::Vector3d q = (positions[i] - lo) * scale;
+    std::uint64_t key = 0;
+    for (int c = 0; c < 3; ++c)
+      key = (key << 20) |
+            std::min<std::uint64_t>(kMax, static_cast<std::uint64_t>(std::max(0.0, q(c))));
+    keys[i] = key;
+  }
+  return keys;
+}
+
+std::uint64_t
+sampleRank(std::uint64_t place_key)
+{
+  std::uint64_t z = place_key + 0x9E3779B97F4A7C15ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
@@ -88,12 +113,13 @@ PlaneMoments::plane(const Eigen::Vector3d& normal_hint) const
 
 void
 mergeSamples(const std::vector<PointIndex>& a, const std::vector<PointIndex>& b,
-             std::size_t capacity, std::vector<PointIndex>& out)
+             const std::vector<std::uint64_t>& rank, std::size_t capacity,
+             std::vector<PointIndex>& out)
 {
   out.clear();
   std::size_t i = 0, j = 0;
   while (out.size() < capacity && (i < a.size() || j < b.size())) {
-    if (j == b.size() || (i < a.size() && sampleRank(a[i]) < sampleRank(b[j])))
+    if (j == b.size() || (i < a.size() && rank[a[i]] < rank[b[j]]))
       out.push_back(a[i++]);
     else
       out.push_back(b[j++]);

@@ -19,7 +19,8 @@ struct QueuedArc
   std::uint8_t tier; ///< 0 inside a superpoint, 1 an arc of U, 2 a bridge: lower goes first
   double cost;       ///< the cost, or (not fresh) a lower bound of it
   float bend;        ///< tie-break: how much the two clusters' mean normals disagree
-  NodeId high, low;  ///< the two end nodes, high > low
+  std::uint64_t far_anchor, near_anchor; ///< tie-break: the ends' anchors, larger first
+  NodeId high, low;                      ///< the two end nodes, high > low
   PrimitiveType type;
   bool has_fit;
   bool fresh; ///< cost is the arc's true cost, not a lower bound
@@ -27,12 +28,13 @@ struct QueuedArc
   auto
   key() const
   {
-    return std::tie(tier, cost, bend, high, low);
+    return std::tie(tier, cost, bend, far_anchor, near_anchor, high, low);
   }
 };
 
 /// Priority order: arcs inside superpoints, then the other arcs of U, then bridges; within a
-/// tier by cost, then the pair whose mean normals agree best, then the older pair.
+/// tier by cost, then the pair whose mean normals agree best, then by the clusters' anchors
+/// (their lexicographically first points: geometry, not input order, decides), then ids.
 struct Later
 {
   bool
@@ -84,6 +86,11 @@ public:
     count_.assign(nodes, 0);
     weight_.assign(nodes, 0);
     normal_sum_.assign(nodes, Eigen::Vector3d::Zero());
+    anchor_ = placeKeys(data.positions);
+    anchor_.resize(nodes, 0);
+    rank_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i)
+      rank_[i] = sampleRank(anchor_[i]);
     own_cost_.assign(nodes, 0);
     adjacency_.resize(nodes);
     alive_.assign(nodes, false);
@@ -128,8 +135,8 @@ public:
     for (std::size_t i = 0; i < n_; ++i)
       for (const Neighbour& nb : adjacency_[i])
         if (nb.node > i)
-          queue_.push({ nb.tier, 0.0, bend(nb.node, static_cast<NodeId>(i)), nb.node,
-                        static_cast<NodeId>(i), PrimitiveType::Plane, false, true });
+          push(nb.tier, 0.0, nb.node, static_cast<NodeId>(i), PrimitiveType::Plane, false,
+               true);
     std::vector<MergeRecord> merges;
     merges.reserve(n_ - 1);
     const std::size_t report_every = std::max<std::size_t>(1, (n_ - 1) / 100);
@@ -165,6 +172,10 @@ private:
   ArcCost
   evaluate(NodeId a, NodeId b, Scratch& scratch) const
   {
+    // The two ends in the order of their anchors, not their ids: sums then run in the same
+    // order whatever the input order, so round-off cannot make the tree depend on it.
+    if (anchor_[b] < anchor_[a])
+      std::swap(a, b);
     ArcCost c;
     if (count_[a] + count_[b] < 3)
       return c; // nothing fits two points: perfectly explained
@@ -173,7 +184,7 @@ private:
     PrimitiveMask types = options_.primitives;
     double plane_cost = -1;
     if (sampled_) {
-      mergeSamples(samples_[a], samples_[b], capacity_, buffer);
+      mergeSamples(samples_[a], samples_[b], rank_, capacity_, buffer);
       // The plane is exact from moments; the other types are fitted on the sample.
       if (types & maskOf(PrimitiveType::Plane)) {
         plane_cost = moments_[a].merged(moments_[b]).planeResidual(options_.normal_weight);
@@ -208,8 +219,18 @@ private:
     return c;
   }
 
-  /// 1 - cos of the angle between the clusters' mean normals, rounded to 1e-6 so that the
-  /// order of the sums' round-off cannot decide a tie (1 without normals).
+  /// Queues arc {a, b} (a > b).
+  void
+  push(std::uint8_t tier, double cost, NodeId a, NodeId b, PrimitiveType type, bool has_fit,
+       bool fresh)
+  {
+    queue_.push({ tier, cost, bend(a, b), std::max(anchor_[a], anchor_[b]),
+                  std::min(anchor_[a], anchor_[b]), a, b, type, has_fit, fresh });
+  }
+
+  /// 1 - cos of the angle between the clusters' mean normals, rounded to 1e-3 so that
+  /// round-off (of the sums, of float input moved far from the origin) cannot decide a tie;
+  /// near-parallel normals then tie, and the anchors decide (1 without normals).
   float
   bend(NodeId a, NodeId b) const
   {
@@ -217,7 +238,7 @@ private:
     if (!(la > 0) || !(lb > 0))
       return 1.0f;
     const double d = 1.0 - normal_sum_[a].dot(normal_sum_[b]) / (la * lb);
-    return static_cast<float>(std::round(std::max(0.0, d) * 1e6) * 1e-6);
+    return static_cast<float>(std::round(std::max(0.0, d) * 1e3) * 1e-3);
   }
 
   /// Records the queued key of arc {a, b} on both sides.
@@ -260,25 +281,32 @@ private:
   contract(const QueuedArc& arc, NodeId self)
   {
     MergeRecord record;
-    record.left = arc.low;
-    record.right = arc.high;
+    // Left is the child with the smaller anchor: the depth-first point order of the tree (and
+    // every fit over a node's points) then does not depend on the input's order.
+    const bool low_left = anchor_[arc.low] <= anchor_[arc.high];
+    record.left = low_left ? arc.low : arc.high;
+    record.right = low_left ? arc.high : arc.low;
     record.cost = arc.cost;
     record.bridge = arc.tier == kBridgeTier;
     count_[self] = count_[arc.low] + count_[arc.high];
     weight_[self] = weight_[arc.low] + weight_[arc.high];
     own_cost_[self] = arc.cost;
     normal_sum_[self] = normal_sum_[arc.low] + normal_sum_[arc.high];
+    anchor_[self] = std::min(anchor_[arc.low], anchor_[arc.high]);
     record.weight_sum = weight_[self];
 
     if (sampled_) {
-      mergeSamples(samples_[arc.low], samples_[arc.high], capacity_, samples_[self]);
-      moments_[self] = moments_[arc.low].merged(moments_[arc.high]);
+      mergeSamples(samples_[arc.low], samples_[arc.high], rank_, capacity_, samples_[self]);
+      const bool low_first = anchor_[arc.low] <= anchor_[arc.high];
+      moments_[self] = low_first ? moments_[arc.low].merged(moments_[arc.high])
+                                 : moments_[arc.high].merged(moments_[arc.low]);
       for (NodeId dead : { arc.low, arc.high })
         std::vector<PointIndex>().swap(samples_[dead]);
     } else {
       // Members: the larger list absorbs the smaller (each point is copied O(log N) times).
       NodeId big = arc.low, small = arc.high;
-      if (members_[big].size() < members_[small].size())
+      if (members_[big].size() < members_[small].size() ||
+          (members_[big].size() == members_[small].size() && anchor_[small] < anchor_[big]))
         std::swap(big, small);
       members_[self] = std::move(members_[big]);
       members_[self].insert(members_[self].end(), members_[small].begin(),
@@ -329,8 +357,7 @@ private:
 
     if (options_.lazy_updates) {
       for (const Neighbour& nb : merged)
-        queue_.push({ nb.tier, nb.known, bend(self, nb.node), self, nb.node,
-                      PrimitiveType::Plane, false, false });
+        push(nb.tier, nb.known, self, nb.node, PrimitiveType::Plane, false, false);
       return record;
     }
     // Eager: re-key every arc at the new node now (Algorithm 1, line 9). The unions are
@@ -348,8 +375,8 @@ private:
     for (std::size_t k = 0; k < merged.size(); ++k) {
       merged[k].known = costs[k].cost;
       setKnown(merged[k].node, self, costs[k].cost);
-      queue_.push({ merged[k].tier, costs[k].cost, bend(self, merged[k].node), self,
-                    merged[k].node, costs[k].type, costs[k].has_fit, true });
+      push(merged[k].tier, costs[k].cost, self, merged[k].node, costs[k].type, costs[k].has_fit,
+           true);
     }
     return record;
   }
@@ -368,6 +395,8 @@ private:
   std::vector<double> weight_;
   std::vector<double> own_cost_;            ///< each node's merge cost
   std::vector<Eigen::Vector3d> normal_sum_; ///< sum of w n over each node's points
+  std::vector<std::uint64_t> anchor_;       ///< each node's least place key (placeKeys)
+  std::vector<std::uint64_t> rank_;         ///< each point's sample rank
   std::vector<std::vector<Neighbour>> adjacency_;
   std::vector<bool> alive_;
   std::vector<Scratch> scratch_;

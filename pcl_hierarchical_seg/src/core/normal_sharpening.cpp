@@ -27,7 +27,10 @@ sharpenNormals(const std::vector<Eigen::Vector3d>& positions,
     for (std::size_t c = 0; c < cols; ++c) {
       const std::size_t j = row[c];
       // Plane through p_j with normal n_j: it must pass within the tolerance of p_i.
-      if (plane_residuals[j] < plane_residuals[best] &&
+      // Clearly better only: residuals that differ by round-off (noise-free faces, float
+      // input far from the origin) must not flip the choice, or the output would depend on
+      // the input's position.
+      if (plane_residuals[j] < 0.5 * plane_residuals[best] - 0.01 * tolerance &&
           std::abs(before[j].dot(positions[i] - positions[j])) <= tolerance)
         best = j;
     }

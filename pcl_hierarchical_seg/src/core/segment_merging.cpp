@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/core/cluster_statistics.h>
 #include <pcl_hierarchical_seg/core/description_length.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 
@@ -26,9 +27,17 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
 {
   const std::uint32_t count = labelCount(labels);
   std::vector<std::vector<PointIndex>> members(count);
-  for (std::size_t p = 0; p < labels.size(); ++p)
+  // Members in place order (cluster_statistics.h), and segments ranked by size, then by
+  // their first place: nothing here depends on the input's order.
+  const std::vector<std::uint64_t> place = placeKeys(data.positions);
+  std::vector<PointIndex> by_place(labels.size());
+  std::iota(by_place.begin(), by_place.end(), 0);
+  std::sort(by_place.begin(), by_place.end(), [&](PointIndex a, PointIndex b) {
+    return place[a] != place[b] ? place[a] < place[b] : a < b;
+  });
+  for (const PointIndex p : by_place)
     if (labels[p] != kUnlabelled)
-      members[labels[p]].push_back(static_cast<PointIndex>(p));
+      members[labels[p]].push_back(p);
   // Shared boundary lengths (arcs of U between two segments), per segment.
   std::vector<std::map<std::uint32_t, std::size_t>> around(count);
   for (std::size_t p = 0; p < labels.size(); ++p)
@@ -55,7 +64,9 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
       if (find(l) == l && members[l].size() >= std::max<std::size_t>(min_points, 1))
         order.push_back(l);
     std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return std::make_pair(members[a].size(), a) < std::make_pair(members[b].size(), b);
+      if (members[a].size() != members[b].size())
+        return members[a].size() < members[b].size();
+      return place[members[a].front()] < place[members[b].front()];
     });
     for (std::uint32_t a : order) {
       if (find(a) != a)
@@ -64,8 +75,10 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
       for (const auto& [other, arcs] : around[a])
         if (find(other) == other && other != a && members[other].size() >= min_points)
           ranked.emplace_back(arcs, other);
-      std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
-        return x.first != y.first ? x.first > y.first : x.second < y.second;
+      std::sort(ranked.begin(), ranked.end(), [&](const auto& x, const auto& y) {
+        if (x.first != y.first)
+          return x.first > y.first;
+        return place[members[x.second].front()] < place[members[y.second].front()];
       });
       for (const auto& [arcs, b] : ranked) {
         const auto key = std::minmax(a, b);

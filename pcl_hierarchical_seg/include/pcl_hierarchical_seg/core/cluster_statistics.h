@@ -21,9 +21,17 @@
 
 namespace hps {
 
-/// The hash that ranks points for bottom-k samples (SplitMix64 of the index).
+/// Where each point is, as one integer: its coordinates relative to the bounding box,
+/// quantised to 2^-20 of the diagonal and interleaved as (x, y, z) in 20 bits each, so that
+/// comparing keys compares points lexicographically. The tie-breaks and the samples of
+/// Algorithm 1 depend on these keys, not on point indices, so that shuffling the input, or
+/// moving and scaling it (up to float round-off), leaves the tree as it is.
+std::vector<std::uint64_t>
+placeKeys(const std::vector<Eigen::Vector3d>& positions);
+
+/// The rank of a point in bottom-k samples: a hash (SplitMix64) of its place key.
 std::uint64_t
-sampleRank(PointIndex index);
+sampleRank(std::uint64_t place_key);
 
 struct PlaneMoments
 {
@@ -52,10 +60,11 @@ struct PlaneMoments
   plane(const Eigen::Vector3d& normal_hint = Eigen::Vector3d::Zero()) const;
 };
 
-/// Merges two bottom-k samples (each ascending by sampleRank) into `out`, keeping at most
+/// Merges two bottom-k samples (each ascending by rank[point]) into `out`, keeping at most
 /// `capacity` entries. `out` must not alias the inputs.
 void
 mergeSamples(const std::vector<PointIndex>& a, const std::vector<PointIndex>& b,
-             std::size_t capacity, std::vector<PointIndex>& out);
+             const std::vector<std::uint64_t>& rank, std::size_t capacity,
+             std::vector<PointIndex>& out);
 
 } // namespace hps

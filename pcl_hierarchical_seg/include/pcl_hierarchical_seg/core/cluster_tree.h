@@ -105,7 +105,8 @@ public:
   {
     return parent_[node];
   }
-  /// The two children of an inner node (left was popped first); {kNoNode, kNoNode} for a leaf.
+  /// The two children of an inner node ({kNoNode, kNoNode} for a leaf). Which is left is the
+  /// clustering's choice (buildClusterTree: the one holding the lexicographically first point).
   std::array<NodeId, 2>
   children(NodeId node) const;
   /// node, its parent, ..., the root.
