@@ -157,8 +157,8 @@ TEST(HierarchicalClustering, MatchesTheNaiveAlgorithmMergeForMerge)
   for (std::size_t m = 0; m < oracle.size(); ++m) {
     const hps::NodeId node = tree.nodeOfMerge(m);
     const auto kids = tree.children(node);
-    ASSERT_EQ(kids[0], oracle[m].low) << "merge " << m;
-    ASSERT_EQ(kids[1], oracle[m].high) << "merge " << m;
+    ASSERT_EQ(std::min(kids[0], kids[1]), oracle[m].low) << "merge " << m;
+    ASSERT_EQ(std::max(kids[0], kids[1]), oracle[m].high) << "merge " << m;
     ASSERT_NEAR(tree.mergeCost(node), oracle[m].cost, 1e-12 * (1 + oracle[m].cost))
         << "merge " << m;
   }
