@@ -41,7 +41,7 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
   // not worth the polish: a polished primitive gains at most the bias of noisy normals.
   if (options.geometric_refinement) {
     const int best = lowestResidual(fits);
-    const double worth = best >= 0 ? 10 * fits[best].residual : 0;
+    const double worth = best >= 0 ? 100 * fits[best].residual : 0;
     for (PrimitiveFit& f : fits)
       if (f.ok() && f.residual <= worth)
         f.residual = refineGeometrically(f.primitive, points);
