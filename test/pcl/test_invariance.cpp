@@ -1,9 +1,9 @@
-// Invariance of pcl::HierarchicalPrimitiveSegmentation: float input scaled by 1000 or moved by
-// 100 bounding-box diagonals segments as the original (the class computes in double around
-// the bounding-box centre in units of its diagonal), and shuffling the points changes little
-// (only the tie-breaks of equal costs depend on the order). What the adapter itself adds is
-// checked exactly: it gives the core pipeline's result, and a power-of-two scale (exact in
-// float) gives the same labels.
+// Invariance of the segmentation: input scaled by 1000, moved by 100 bounding-box diagonals or
+// shuffled segments as the original (the core computes in double, centred on the bounding
+// box in units of its diagonal, and breaks every tie by the points' places). What the PCL
+// adapter itself adds is checked exactly: it gives the core pipeline's result, and a
+// power-of-two scale (exact in float) gives the same labels.
+#include <pcl_hierarchical_seg/core/segmentation_metrics.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/generator/generator.h>
 #include <pcl_hierarchical_seg/hierarchical_primitive_segmentation.h>
@@ -37,27 +37,39 @@ using hps_pcl_test::fastParameters;
 using hps_pcl_test::matchedMeanIou;
 using hps_pcl_test::xyzCloud;
 
-/// (model, whether to use the default parameters rather than the fast epsilon cut).
-class Invariance : public testing::TestWithParam<std::tuple<const char*, bool>>
+double
+coreMeanIou(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b)
+{
+  auto segments = [](const std::vector<std::uint32_t>& labels) {
+    std::uint32_t count = 0;
+    for (std::uint32_t l : labels)
+      if (l != hps::kUnlabelled)
+        count = std::max(count, l + 1);
+    return hps::segmentsFromLabels(labels, std::vector<hps::PrimitiveType>(count));
+  };
+  return hps::scoreSegmentation(segments(a), segments(b), a.size()).mean_iou;
+}
+
+class Invariance : public testing::TestWithParam<std::tuple<const char*, double>>
 {
 };
 
-TEST_P(Invariance, UnchangedByScaleOffsetAndNearlyByOrder)
+// In double, as the core computes: scaled by 1000 and moved by 100 bounding-box diagonals,
+// a part segments as the original, and shuffled too (every tie-break and sample follows the
+// points' places, not their indices). Default parameters.
+TEST_P(Invariance, UnchangedByScaleOffsetAndOrder)
 {
-  const auto m = hps_pcl_test::model(std::get<0>(GetParam()), 10000);
-  const hps::SegmentationParameters params =
-      std::get<1>(GetParam()) ? hps::SegmentationParameters() : fastParameters();
-  const auto segment = [&params](const std::vector<Eigen::Vector3d>& positions) {
-    return hps_pcl_test::segment(xyzCloud(positions), params);
-  };
+  hps::generator::GeneratorOptions options;
+  options.points = 10000;
+  options.noise = std::get<1>(GetParam());
+  const auto m = hps::generator::generateModel(std::get<0>(GetParam()), options);
   const std::vector<Eigen::Vector3d>& positions = m.points.positions;
   const std::size_t n = positions.size();
-  const auto reference = segment(positions);
-  ASSERT_FALSE(reference.empty());
-  // InvarianceOfTheAdapter below shows that the class gives the core pipeline's result on the
-  // same float points, and the same labels under an exact scale: what remains here is how
-  // much the core's result moves with the float round-off of the transformed input
-  // (~4e-6 of the diagonal at 100 diagonals away) and with the point order.
+  const hps::SegmentationParameters params;
+  const auto labels = [&](const std::vector<Eigen::Vector3d>& p) {
+    return hps::runSegmentationPipeline(p, params).segmentation.labels;
+  };
+  const std::vector<std::uint32_t> reference = labels(positions);
 
   std::vector<Eigen::Vector3d> scaled(positions), moved(positions);
   const Eigen::Vector3d offset =
@@ -66,34 +78,54 @@ TEST_P(Invariance, UnchangedByScaleOffsetAndNearlyByOrder)
     scaled[i] *= 1000;
     moved[i] += offset;
   }
-  EXPECT_GE(matchedMeanIou(reference, segment(scaled), n), 0.99) << "scale 1000";
-  EXPECT_GE(matchedMeanIou(reference, segment(moved), n), 0.99) << "offset";
+  EXPECT_GE(coreMeanIou(reference, labels(scaled)), 0.99) << "scale 1000";
+  EXPECT_GE(coreMeanIou(reference, labels(moved)), 0.99) << "offset";
 
-  // Shuffled: point i of the shuffled cloud is original point order[i].
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), std::mt19937(7));
   std::vector<Eigen::Vector3d> shuffled(n);
   for (std::size_t i = 0; i < n; ++i)
     shuffled[i] = positions[order[i]];
-  auto clusters = segment(shuffled);
+  const std::vector<std::uint32_t> s = labels(shuffled);
+  std::vector<std::uint32_t> back(n);
+  for (std::size_t i = 0; i < n; ++i)
+    back[order[i]] = s[i];
+  EXPECT_GE(coreMeanIou(reference, back), 0.98) << "shuffled";
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, Invariance,
+                         testing::Values(std::make_tuple("box", 0.0),
+                                         std::make_tuple("plate_holes", 0.0),
+                                         std::make_tuple("stepped_shaft", 0.0),
+                                         std::make_tuple("nozzle", 0.0),
+                                         std::make_tuple("plate_holes", 0.002)),
+                         [](const testing::TestParamInfo<Invariance::ParamType>& info) {
+                           return std::string(std::get<0>(info.param)) +
+                                  (std::get<1>(info.param) > 0 ? "_noisy" : "_clean");
+                         });
+
+// Through the class, on float clouds: the order of the points does not matter either.
+// (Moving a float cloud 100 diagonals away rounds its coordinates to ~4e-6 of the diagonal,
+// which is a different input; the class adds nothing of its own, as the next tests show.)
+TEST(InvarianceOfTheAdapter, ShuffledFloatCloudSegmentsAlike)
+{
+  const auto m = hps_pcl_test::model("l_bracket", 8000);
+  const std::size_t n = m.points.positions.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(3));
+  std::vector<Eigen::Vector3d> shuffled(n);
+  for (std::size_t i = 0; i < n; ++i)
+    shuffled[i] = m.points.positions[order[i]];
+  const hps::SegmentationParameters params;
+  const auto reference = hps_pcl_test::segment(xyzCloud(m.points.positions), params);
+  auto clusters = hps_pcl_test::segment(xyzCloud(shuffled), params);
   for (auto& c : clusters)
     for (auto& i : c.indices)
       i = static_cast<int>(order[static_cast<std::size_t>(i)]);
-  EXPECT_GE(matchedMeanIou(reference, clusters, n), 0.98) << "shuffled";
+  EXPECT_GE(matchedMeanIou(reference, clusters, n), 0.98);
 }
-
-// The default cut costs tens of seconds per cloud of 10000 points on plate_holes and
-// stepped_shaft (when this was written), so only the box runs it here.
-INSTANTIATE_TEST_SUITE_P(Models, Invariance,
-                         testing::Values(std::make_tuple("box", false),
-                                         std::make_tuple("plate_holes", false),
-                                         std::make_tuple("stepped_shaft", false),
-                                         std::make_tuple("box", true)),
-                         [](const testing::TestParamInfo<Invariance::ParamType>& info) {
-                           return std::string(std::get<0>(info.param)) +
-                                  (std::get<1>(info.param) ? "_defaults" : "_epsilon_cut");
-                         });
 
 TEST(InvarianceOfTheAdapter, SameResultAsTheCorePipeline)
 {
