@@ -97,6 +97,10 @@ parse(int argc, char** argv)
       a.params.superpoint_radius = std::stod(value());
     else if (k == "--superpoint-step")
       a.params.superpoint_normal_step = std::stod(value());
+    else if (k == "--refine-first")
+      a.params.refine_before_joining = true;
+    else if (k == "--splat")
+      a.params.splat_weights = true;
     else if (k == "--no-sharpen")
       a.params.sharpen_normals = false;
     else if (k == "--no-merge")

@@ -18,8 +18,8 @@ primitives: [plane, sphere, cylinder, cone, torus]  # types the clustering may u
 cost_floor: 1e-05              # unions with a relative RMS below this cost 0 (fraction of the diagonal)
 lazy_updates: true             # lazy re-keying and sampled fits (false: Algorithm 1 as printed)
 sample_size: 48                # points of a sampled fit (0: every point)
-normal_length: 0               # normal term of Cost(e), in point spacings (0: the paper's cost)
-superpoint_radius: 0           # superpoints as the tree's bottom level: radius in point spacings (0: off)
+normal_length: 0.5             # normal term of Cost(e), in point spacings (0: the paper's cost)
+superpoint_radius: 3           # superpoints as the tree's bottom level: radius in point spacings (0: off)
 superpoint_normal_step: 12     # superpoints: normal step (degrees)
 superpoint_size: 64            # superpoints: largest size (points)
 
@@ -34,6 +34,7 @@ max_normal_angle: 25           # inlier test: normal angle limit (degrees)
 normal_fraction: 0.9           # inlier test: fraction of normals within the angle limit
 noise_level: 0                 # noise level, fraction of the diagonal (0: measured on the cloud)
 merge_neighbours: true         # join adjacent segments one primitive explains
+refine_before_joining: false   # run Algorithm 2 before the joins as well as after
 segment_cost: 20               # description-length price of a segment in nats (0: off)
 min_segment_points: 20         # smaller segments dissolve into their neighbours (0: keep all)
 

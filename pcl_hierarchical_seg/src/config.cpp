@@ -71,6 +71,8 @@ const Field kFields[] = {
   { "noise_level", &P::noise_level,
     "noise level, fraction of the diagonal (0: measured on the cloud)" },
   { "merge_neighbours", &P::merge_neighbours, "join adjacent segments one primitive explains" },
+  { "refine_before_joining", &P::refine_before_joining,
+    "run Algorithm 2 before the joins as well as after" },
   { "segment_cost", &P::segment_cost,
     "description-length price of a segment in nats (0: off)" },
   { "min_segment_points", &P::min_segment_points,

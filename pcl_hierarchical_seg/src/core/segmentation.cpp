@@ -35,16 +35,17 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
   PrimitiveFits fits;
   fitAllPrimitives(points, options.primitives, fits);
   // Polish every candidate before choosing: the closed forms take their axes from noisy
-  // normals, and a torus whose closed form is poor can still be the only type that fits
-  // once polished, so choosing among unpolished residuals would pick the wrong type.
-  // Candidates far worse than the best closed form (more than 10 times its residual) are
-  // not worth the polish: a polished primitive gains at most the bias of noisy normals.
+  // normals, and a cylinder or torus whose closed form is poor (normals blurred in a narrow
+  // groove) can still be the type that fits once polished, so choosing among unpolished
+  // residuals would pick the wrong type. A quick polish on a small stride of the points
+  // ranks the candidates; the chosen one is then polished on all of them.
   if (options.geometric_refinement) {
-    const int best = lowestResidual(fits);
-    const double worth = best >= 0 ? 100 * fits[best].residual : 0;
+    GeometricRefinementOptions quick;
+    quick.max_points = 256;
+    quick.max_iterations = 15;
     for (PrimitiveFit& f : fits)
-      if (f.ok() && f.residual <= worth)
-        f.residual = refineGeometrically(f.primitive, points);
+      if (f.ok())
+        f.residual = refineGeometrically(f.primitive, points, quick);
   }
   // Residuals below round-off must not decide the type: floor them at a tiny fraction of
   // the segment's own size whatever the caller's floor.
@@ -53,7 +54,10 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
   const int chosen = selectPrimitive(fits, weightSum(points), points.size, selection);
   if (chosen < 0)
     return PrimitiveFit{};
-  return fits[chosen];
+  PrimitiveFit fit = fits[chosen];
+  if (options.geometric_refinement && points.size > 256)
+    fit.residual = refineGeometrically(fit.primitive, points);
+  return fit;
 }
 
 } // namespace

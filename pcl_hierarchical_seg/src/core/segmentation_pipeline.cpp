@@ -4,6 +4,7 @@
 #include <pcl_hierarchical_seg/core/normal_sharpening.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/core/splat_weights.h>
 #include <pcl_hierarchical_seg/core/superpoints.h>
 
 #include <algorithm>
@@ -144,7 +145,8 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   g.data.curvatures =
       estimateCurvatures(g.data.positions, g.data.normals, table, cp).curvatures;
   t.curvatures += lap(clock);
-  (void)params.splat_weights; // splat weights: wired in once the estimator lands
+  if (params.splat_weights) // splat areas (section 4), mean 1, for uneven sampling
+    g.data.weights = splatWeights(table, table.columnsFor(params.k_normals));
   t.weights += lap(clock);
   return g;
 }
@@ -213,22 +215,33 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   }
   std::vector<std::uint32_t> labels = labelsOfCut(tree, cut);
   const std::vector<std::uint32_t> cut_labels = labels;
-  if (params.cut == CutMethod::InlierTest && params.merge_neighbours)
+  BoundaryRefinementOptions ro;
+  ro.max_rounds = params.refine ? std::max(params.refinement_rounds, 1) : 1;
+  ro.fit = fit;
+  ro.fit.geometric_refinement = false; // the rounds only need distances; polish once, below
+  ro.threads = params.threads;
+  // Algorithm 2, with fragments (segments too small to be a feature) dissolved into their
+  // neighbours.
+  const auto refine = [&]() {
+    std::vector<bool> fragments;
+    if (params.min_segment_points > 0)
+      fragments = smallSegments(labels, params.min_segment_points);
+    if ((params.refine && params.refinement_rounds > 0) || !fragments.empty())
+      refineBoundaries(geometry.data, geometry.graph, labels, ro, nullptr,
+                       fragments.empty() ? nullptr : &fragments);
+  };
+  const bool joins = params.cut == CutMethod::InlierTest && params.merge_neighbours;
+  if (joins && params.refine_before_joining) {
+    // Straighten the boundaries first: a segment's neighbour's points on its border (the
+    // early merges' legacy) would otherwise fail the union's inlier test.
+    t.cut += lap(clock);
+    refine();
+    t.refinement += lap(clock);
+  }
+  if (joins)
     mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
   t.cut += lap(clock);
-
-  std::vector<bool> fragments;
-  if (params.min_segment_points > 0)
-    fragments = smallSegments(labels, params.min_segment_points);
-  if ((params.refine && params.refinement_rounds > 0) || !fragments.empty()) {
-    BoundaryRefinementOptions ro;
-    ro.max_rounds = params.refine ? std::max(params.refinement_rounds, 1) : 1;
-    ro.fit = fit;
-    ro.fit.geometric_refinement = false; // the rounds only need distances; polish once, below
-    ro.threads = params.threads;
-    refineBoundaries(geometry.data, geometry.graph, labels, ro, nullptr,
-                     fragments.empty() ? nullptr : &fragments);
-  }
+  refine();
   // A segment that gained or lost points is no longer the tree node it was cut as.
   for (std::size_t p = 0; p < labels.size(); ++p)
     if (labels[p] != cut_labels[p]) {

@@ -59,10 +59,10 @@ struct SegmentationParameters
   /// The normal term of Cost(e) (ClusteringOptions::normal_weight), as a length in units of
   /// the median distance to the k_graph-th neighbour: normal_weight = (normal_length *
   /// that distance)^2. 0: the paper's cost.
-  double normal_length = 0;
+  double normal_length = 0.5;
   /// Superpoints (superpoints.h) as the tree's bottom level: radius in units of the
   /// k_graph-th neighbour distance (0: off), the normal step in degrees and the largest size.
-  double superpoint_radius = 0;
+  double superpoint_radius = 3.0;
   double superpoint_normal_step = 12.0;
   std::size_t superpoint_size = 64;
 
@@ -82,6 +82,8 @@ struct SegmentationParameters
   double noise_level = 0;
   /// Join adjacent segments whose union passes the inlier test.
   bool merge_neighbours = true;
+  /// Run Algorithm 2 once before the joins as well as after them.
+  bool refine_before_joining = false;
   /// Compare one primitive with two by description length (description_length.h), with
   /// this price per segment in nats; 0 or less: off.
   double segment_cost = 20.0;
