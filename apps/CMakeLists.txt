@@ -11,3 +11,4 @@ endfunction()
 
 hps_add_app(hps_generate hps_generate.cpp pcl_hierarchical_seg hps_generator pcl_common pcl_io)
 hps_add_app(hps_segment hps_segment.cpp pcl_hierarchical_seg pcl_common pcl_io)
+hps_add_app(hps_node hps_node.cpp pcl_hierarchical_seg pcl_common)
