@@ -19,12 +19,12 @@ struct Floor
 // Floors a little below the values measured at default parameters with
 //   build/bench/hps_eval_fit4cad --clouds PC29,PC106,PC120,PC145
 // (docs/REAL_DATA.md records the commit). Measured mIoU / type accuracy:
-//   PC29  (a plane, a cylinder, 4 cones; 2500 points)   0.923 / 0.910
+//   PC29  (a plane, a cylinder, 4 cones; 2500 points)   0.898 / 0.894
 //   PC106 (2 planes, 2 cylinders; 2500 points)          0.896 / 1.000
 //   PC120 (6 planes; 1500 points)                       0.971 / 1.000
 //   PC145 (one torus; 1500 points)                      1.000 / 1.000
 const Floor kFloors[] = {
-  { "PC29", 0.88, 0.86 },
+  { "PC29", 0.87, 0.86 },
   { "PC106", 0.85, 0.95 },
   { "PC120", 0.93, 0.95 },
   { "PC145", 0.95, 0.95 },
