@@ -7,6 +7,7 @@
 #include <pcl_hierarchical_seg/io/cloud_io.h>
 #include <pcl_hierarchical_seg/io/config.h>
 #include <pcl_hierarchical_seg/io/segment_json.h>
+#include <pcl_hierarchical_seg/io/segmentation_job.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
@@ -17,8 +18,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
-#include <map>
-#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -327,26 +326,6 @@ private:
   int last_percent_ = -1;
 };
 
-/// "3 planes, 2 cylinders, 1 unfitted".
-std::string
-typeSummary(const std::vector<pcl::SegmentPrimitive>& primitives)
-{
-  std::map<int, std::size_t> counts;
-  for (const pcl::SegmentPrimitive& p : primitives)
-    ++counts[p.fitted ? static_cast<int>(p.type) : -1];
-  std::string summary;
-  for (const auto& [type, count] : counts) {
-    if (!summary.empty())
-      summary += ", ";
-    std::string name =
-        type < 0 ? "unfitted" : hps::toString(static_cast<hps::PrimitiveType>(type));
-    if (count > 1 && type >= 0)
-      name = name == "torus" ? "tori" : name + "s";
-    summary += std::to_string(count) + " " + name;
-  }
-  return summary.empty() ? "none" : summary;
-}
-
 void
 printTimings(const hps::StageTimings& t)
 {
@@ -366,60 +345,6 @@ printTimings(const hps::StageTimings& t)
   print_info(", total ");
   value("%.3f", t.total());
   print_info("\n");
-}
-
-/// The segments for SEGMENTS.json: the core's double-precision primitives in input units and
-/// each segment's centroid.
-std::vector<hps::SegmentRecord>
-segmentRecords(const pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ>& seg,
-               const pcl::PointCloud<pcl::PointXYZ>& cloud,
-               const std::vector<pcl::PointIndices>& clusters)
-{
-  const std::vector<pcl::SegmentPrimitive>& primitives = seg.getSegmentPrimitives();
-  const hps::Segmentation& segmentation = seg.getSegmentation();
-  std::vector<hps::SegmentRecord> records;
-  for (std::size_t s = 0; s < clusters.size(); ++s) {
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (const auto i : clusters[s].indices)
-      centroid += cloud[i].getVector3fMap().cast<double>();
-    if (!clusters[s].indices.empty())
-      centroid /= static_cast<double>(clusters[s].indices.size());
-    std::optional<hps::Primitive> primitive;
-    const hps::PrimitiveFit& fit = segmentation.segments[s].fit;
-    if (primitives[s].fitted && fit.ok())
-      primitive = seg.getFrame().toInput(fit.primitive);
-    records.push_back(hps::makeSegmentRecord(static_cast<std::uint32_t>(s), primitives[s].size,
-                                             primitives[s].rms, centroid, primitive));
-  }
-  return records;
-}
-
-/// Writes every output; on a failure removes the outputs this run already wrote (a labelled
-/// cloud without its JSON would be a half result) and rethrows.
-void
-writeOutputs(const std::vector<std::pair<std::string, std::function<void()>>>& writers)
-{
-  std::vector<std::string> written;
-  pcl::console::TicToc tt;
-  for (const auto& [path, write] : writers) {
-    tt.tic();
-    highlight("Writing ");
-    value("%s ", path.c_str());
-    try {
-      write();
-    } catch (...) {
-      print_info("[failed]\n");
-      for (const std::string& done : written) {
-        std::error_code ignored;
-        fs::remove(done, ignored);
-      }
-      throw;
-    }
-    written.push_back(path);
-    print_info("[done, ");
-    value("%g", tt.toc());
-    print_info(" ms]\n");
-  }
 }
 
 } // namespace
@@ -504,8 +429,8 @@ main(int argc, char** argv)
     print_info("[failed]\n");
     return failure(kExitInput, input + ": " + e.what());
   }
-  const bool use_normals = cloud.hasNormals() && cloud.normalsComplete() &&
-                           !find_switch(argc, argv, "--estimate-normals");
+  const bool estimate_normals = find_switch(argc, argv, "--estimate-normals");
+  const bool use_normals = hps::usesFileNormals(cloud, estimate_normals);
   print_info("[done, ");
   value("%g", tt.toc());
   print_info(" ms : ");
@@ -515,20 +440,15 @@ main(int argc, char** argv)
   print_info(" valid), %s, normals ", cloud.format.c_str());
   value("%s", use_normals ? "from the file" : "estimated");
   print_info("]\n");
-  if (cloud.hasNormals() && !cloud.normalsComplete() &&
-      !find_switch(argc, argv, "--estimate-normals"))
+  if (cloud.hasNormals() && !cloud.normalsComplete() && !estimate_normals)
     print_warn("[hps_segment] %s: %zu valid points have no usable normal; estimating all "
                "normals\n",
                input.c_str(), cloud.valid_points - cloud.valid_normals);
-  const std::size_t needed = std::max(pcl::HierarchicalSegmentationState::kMinimumPoints,
-                                      std::max(params.k_graph, params.k_normals) + 1);
-  if (cloud.valid_points < needed)
-    return failure(kExitInput,
-                   input + ": only " + std::to_string(cloud.valid_points) +
-                       " points with finite coordinates; at least " + std::to_string(needed) +
-                       " are needed (more than k_graph and k_normals, and at least " +
-                       std::to_string(pcl::HierarchicalSegmentationState::kMinimumPoints) +
-                       ")");
+  try {
+    hps::checkEnoughPoints(cloud, params, input);
+  } catch (const hps::FileError& e) {
+    return failure(kExitInput, e.what());
+  }
 
   // ---- the segmentation ---------------------------------------------------------------
   pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ> seg;
@@ -566,7 +486,8 @@ main(int argc, char** argv)
   value("%g", tt.toc());
   print_info(" ms : ");
   value("%zu", clusters.size());
-  print_info(" segments (%s), ", typeSummary(seg.getSegmentPrimitives()).c_str());
+  print_info(" segments (%s), ",
+             hps::typeSummary(hps::segmentTypeCounts(seg.getSegmentPrimitives())).c_str());
   value("%zu", unassigned);
   print_info(" points without a segment]\n");
   if (verbose) {
@@ -584,7 +505,7 @@ main(int argc, char** argv)
 
   // ---- the outputs --------------------------------------------------------------------
   const bool binary = !find_switch(argc, argv, "--ascii");
-  std::vector<std::pair<std::string, std::function<void()>>> writers;
+  std::vector<hps::OutputWriter> writers;
   writers.emplace_back(
       output, [&] { hps::saveLabelledCloud(output, *cloud.points, labels, {}, binary); });
   if (!json_output.empty())
@@ -595,7 +516,7 @@ main(int argc, char** argv)
       doc.input.valid_points = seg.getTreePointIndices().size();
       doc.input.normals = use_normals ? "from file" : "estimated";
       doc.input.bbox_diagonal = seg.getFrame().scale;
-      doc.segments = segmentRecords(seg, *cloud.points, clusters);
+      doc.segments = hps::segmentRecords(seg, *cloud.points, clusters);
       doc.parameters = params;
       doc.timings = seg.getTimings();
       hps::writeSegmentsJson(json_output, doc);
@@ -607,9 +528,22 @@ main(int argc, char** argv)
       hps::writeTreeJson(tree_output, seg.getHierarchy(), seg.getFrame(),
                          seg.getTreePointIndices());
     });
+  // "Writing PATH [done, T ms]" a file; all or none of them stay.
+  for (auto& [path, write] : writers)
+    write = [&tt, path = path, write = std::move(write)] {
+      tt.tic();
+      highlight("Writing ");
+      value("%s ", path.c_str());
+      write();
+    };
   try {
-    writeOutputs(writers);
+    hps::writeAllOrNone(writers, [&tt](const std::string&) {
+      print_info("[done, ");
+      value("%g", tt.toc());
+      print_info(" ms]\n");
+    });
   } catch (const std::exception& e) {
+    print_info("[failed]\n");
     return failure(kExitProcessing, e.what());
   }
   return 0;
