@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdarg>
 #include <cstring>
@@ -41,6 +42,13 @@ steadySeconds()
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+/// Seconds for a record: to the microsecond (the clocks promise no more).
+double
+roundedSeconds(double seconds)
+{
+  return std::round(seconds * 1e6) / 1e6;
 }
 
 std::int64_t
@@ -113,7 +121,7 @@ public:
 
   /// One JSON line on the records stream.
   void
-  emit(const nlohmann::json& record)
+  emit(const nlohmann::ordered_json& record)
   {
     const std::string line = record.dump() + "\n";
     if (std::fputs(line.c_str(), records_) < 0 || std::fflush(records_) != 0) {
@@ -154,10 +162,10 @@ struct Disposal
   std::string error_file;
 };
 
-nlohmann::json
+nlohmann::ordered_json
 startRecord(const Job& job)
 {
-  nlohmann::json record;
+  nlohmann::ordered_json record;
   record["input"] = job.input;
   if (job.stdin_index > 0)
     record["index"] = job.stdin_index;
@@ -184,7 +192,7 @@ progressLog(const Context& context, const std::string& name)
 
 /// Fills a failure into the record, hands the input to disposal.failed and emits.
 void
-recordFailure(Context& context, const Job& job, nlohmann::json& record, JobStage stage,
+recordFailure(Context& context, const Job& job, nlohmann::ordered_json& record, JobStage stage,
               const std::string& message, const Disposal& disposal)
 {
   record["status"] = "failed";
@@ -205,7 +213,7 @@ void
 processJob(Context& context, const Job& job, const Disposal& disposal)
 {
   const NodeConfig& config = context.config;
-  nlohmann::json record = startRecord(job);
+  nlohmann::ordered_json record = startRecord(job);
   const double start = steadySeconds();
   ++context.processed;
   context.debugDelay();
@@ -248,15 +256,15 @@ processJob(Context& context, const Job& job, const Disposal& disposal)
   record["segments"] = summary.segments;
   record["unassigned"] = summary.unassigned;
   record["types"] = summary.types;
-  nlohmann::json timings;
-  timings["load"] = load_seconds;
+  nlohmann::ordered_json timings;
+  timings["load"] = roundedSeconds(load_seconds);
   for (const auto& [stage, seconds] : namedStageTimes(summary.timings))
-    timings[stage] = seconds;
-  timings["segmentation"] = summary.segmentation_seconds;
-  timings["write"] = summary.writing_seconds;
-  timings["total"] = steadySeconds() - start;
+    timings[stage] = roundedSeconds(seconds);
+  timings["segmentation"] = roundedSeconds(summary.segmentation_seconds);
+  timings["write"] = roundedSeconds(summary.writing_seconds);
+  timings["total"] = roundedSeconds(steadySeconds() - start);
   record["timings"] = timings;
-  nlohmann::json paths = nlohmann::json::object();
+  nlohmann::ordered_json paths = nlohmann::ordered_json::object();
   for (const auto& [key, path] : { std::make_pair("labelled_cloud", outputs.labelled_cloud),
                                    std::make_pair("segments_json", outputs.segments_json),
                                    std::make_pair("tree_json", outputs.tree_json) })
@@ -506,7 +514,7 @@ runStdin(Context& context)
       return kept;
     };
     if (cut.status == PcdStreamSplitter::Status::Error) {
-      nlohmann::json record = startRecord(job);
+      nlohmann::ordered_json record = startRecord(job);
       recordFailure(context, job, record, JobStage::Input,
                     "stdin cloud " + std::to_string(index) + ": " + cut.error, disposal);
       ++context.processed;

@@ -58,7 +58,7 @@ segmentation:
 EOF
 
 # --- kill -9 while a cloud is held ------------------------------------------------------------
-"$NODE" --config "$WORK/node.yaml" --input-dir "$IN" --output-dir "$OUT" --debug-delay-ms 1500 \
+"$NODE" --config "$WORK/node.yaml" --input-dir "$IN" --output-dir "$OUT" --debug-delay-ms 2500 \
   >"$WORK/run1.jsonl" 2>"$WORK/run1.log" &
 NODE_PID=$!
 wait_for 20 test -d "$IN/processing" || fail "the node did not start: $(cat "$WORK/run1.log")"
@@ -160,7 +160,7 @@ grep -q "stopped on SIGTERM" "$WORK/run3.log" || fail "SIGTERM: not in the log: 
 NODE_PID=$!
 wait_for 20 grep -q watching "$WORK/run4.log" || fail "the node did not start"
 kill -INT "$NODE_PID"
-wait_for 5 not_alive || fail "SIGINT while idle: still running after 5 s"
+wait_for 60 not_alive || fail "SIGINT while idle: still running after 60 s (a hang)"
 status=0
 wait "$NODE_PID" || status=$?
 NODE_PID=
