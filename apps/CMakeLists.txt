@@ -11,4 +11,22 @@ endfunction()
 
 hps_add_app(hps_generate hps_generate.cpp pcl_hierarchical_seg hps_generator pcl_common pcl_io)
 hps_add_app(hps_segment hps_segment.cpp pcl_hierarchical_seg pcl_common pcl_io)
+
+# hps_viewer: the window and its parts in viewer/ (VTK headers are slow: few files).
+hps_add_app(hps_viewer hps_viewer.cpp pcl_hierarchical_seg pcl_common pcl_io pcl_search
+            pcl_visualization)
+target_sources(hps_viewer PRIVATE viewer/hierarchy_viewer.cpp viewer/hierarchy_walk.cpp
+               viewer/hierarchy_interactor_style.cpp viewer/primitive_shapes.cpp
+               viewer/x_display.cpp)
+find_package(X11 QUIET) # to say "no X display" instead of VTK aborting
+if(TARGET X11::X11)
+  target_link_libraries(hps_viewer PRIVATE X11::X11)
+  target_compile_definitions(hps_viewer PRIVATE HPS_VIEWER_HAVE_X11)
+endif()
+# hps_png_stats: the colours of a PNG, for test/apps/hps_viewer.sh (not installed; built with
+# the viewer so that the test finds it).
+add_executable(hps_png_stats viewer/png_stats.cpp)
+target_link_libraries(hps_png_stats PRIVATE VTK::IOImage VTK::CommonDataModel VTK::CommonCore)
+hps_set_warnings(hps_png_stats)
+add_dependencies(hps_viewer hps_png_stats)
 hps_add_app(hps_node hps_node.cpp pcl_hierarchical_seg pcl_common)
