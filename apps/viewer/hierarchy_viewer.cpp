@@ -43,6 +43,8 @@ using namespace pcl::console;
 const char* const kCloudId = "cloud";
 const char* const kNormalsId = "normals";
 constexpr double kShapeOpacity = 0.35;
+/// A selection is shown refined when the local refinement keeps this share of its points.
+constexpr double kKeptShare = 0.75;
 constexpr double kZoom = 1.3; ///< the first view: closer than resetCamera's margin
 const double kWhite[3] = { 1, 1, 1 };
 const double kGrey[3] = { 0.7, 0.7, 0.7 };
@@ -196,8 +198,8 @@ HierarchyViewer::setInitialCamera()
   // Distance to the k_graph-th neighbour is about sqrt(k / pi) spacings on a surface.
   spacing_ = segmentation_.getPointGeometry().spacing * segmentation_.getFrame().scale /
              std::sqrt(static_cast<double>(params_.k_graph) / M_PI);
-  // Random samples leave gaps at 1 spacing; at 2 a surface is nearly closed.
-  const double size = std::clamp(std::round(2.0 * spacing_ * pixels_per_unit), 2.0, 20.0);
+  // Random samples leave gaps at 1 spacing; at 2.3 a surface is nearly closed.
+  const double size = std::clamp(std::round(2.3 * spacing_ * pixels_per_unit), 2.0, 20.0);
   viewer_->setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE, size,
                                             kCloudId);
 }
@@ -341,6 +343,7 @@ HierarchyViewer::clearSelection()
   selected_.clear();
   node_size_ = 0;
   refined_ = false;
+  refined_size_ = 0;
   updateColours();
   updateTexts();
 }
@@ -350,9 +353,14 @@ HierarchyViewer::refineSelection()
 {
   const hps::NodeId node = steps_[step_];
   node_size_ = segmentation_.getHierarchy().size(node);
-  // A small node can dissolve into its neighbours under the local Algorithm 2: show it as it
-  // is in the tree then.
-  refined_ = segmentation_.refineSelection(node, selected_) && !selected_.empty();
+  // A small node can dissolve into its neighbours under the local Algorithm 2, and a node
+  // that spans several faces (its primitive a poor compromise) gives most of its points back
+  // to the segments around it: show such a node as it is in the tree, so that the walk keeps
+  // growing.
+  const bool ok = segmentation_.refineSelection(node, selected_);
+  refined_size_ = ok ? selected_.size() : 0;
+  refined_ = refined_size_ > 0 &&
+             static_cast<double>(refined_size_) >= kKeptShare * static_cast<double>(node_size_);
   if (!refined_)
     segmentation_.segmentAtNode(node, selected_);
   const hps::ClusterTree& tree = segmentation_.getHierarchy();
@@ -369,8 +377,11 @@ HierarchyViewer::refineSelection()
 std::string
 HierarchyViewer::sizeDescription() const
 {
-  if (!refined_)
+  if (!refined_ && refined_size_ == 0)
     return format("%zu points (unrefined: the local refinement dissolves it)", node_size_);
+  if (!refined_)
+    return format("%zu points (unrefined: one primitive keeps only %zu)", node_size_,
+                  refined_size_);
   return format("%zu points, %zu after local refinement", node_size_, selected_.size());
 }
 

@@ -113,8 +113,9 @@ public:
   {
     return clusters_.size();
   }
-  /// The selected points (ascending input indices, after the local refinement); empty
-  /// without a selection.
+  /// The selected points, ascending input indices: the node's after the local refinement,
+  /// or the node's as they are in the tree when the refinement keeps fewer than 3/4 of
+  /// them (a node across several faces); empty without a selection.
   const pcl::Indices&
   selection() const
   {
@@ -183,6 +184,7 @@ private:
   pcl::Indices selected_; ///< the node's points after refineSelection() (if refined_)
   std::size_t node_size_ = 0;
   bool refined_ = false;
+  std::size_t refined_size_ = 0; ///< the points refineSelection() kept (0: failed or none)
 
   bool shapes_ = false, normals_ = false;
   bool hide_back_faces_;
