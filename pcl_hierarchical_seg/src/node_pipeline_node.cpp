@@ -153,6 +153,13 @@ struct Job
   std::size_t stdin_index = 0; ///< 1, 2, ... for stdin clouds
 };
 
+/// How the log names a job: its input file, or its name for a stdin cloud.
+const char*
+logName(const Job& job)
+{
+  return job.stdin_index > 0 ? job.name.c_str() : job.input.c_str();
+}
+
 /// Where a finished job's input goes: done() / failed(error_json) move it and return its new
 /// path. They throw FatalError when they cannot.
 struct Disposal
@@ -201,7 +208,7 @@ recordFailure(Context& context, const Job& job, nlohmann::ordered_json& record, 
   if (!disposal.error_file.empty())
     record["error_file"] = disposal.error_file;
   ++context.failed;
-  context.log(Verbosity::Quiet, "%s: failed: %s", job.input.c_str(), message.c_str());
+  context.log(Verbosity::Quiet, "%s: failed: %s", logName(job), message.c_str());
   const std::string moved = disposal.failed(record.dump(2) + "\n");
   if (!moved.empty())
     record["moved_to"] = moved;
@@ -234,7 +241,7 @@ processJob(Context& context, const Job& job, const Disposal& disposal)
   SegmentationJobOptions options;
   options.input_path = job.input;
   options.estimate_normals = config.estimate_normals;
-  options.progress = progressLog(context, job.input);
+  options.progress = progressLog(context, logName(job));
   options.written = [&context](const std::string&) { context.debugDelay(); };
   SegmentationSummary summary;
   try {
@@ -274,7 +281,7 @@ processJob(Context& context, const Job& job, const Disposal& disposal)
   const std::string moved = disposal.done();
   if (!moved.empty())
     record["moved_to"] = moved;
-  context.log(Verbosity::Normal, "%s: %zu segments (%s) in %.2f s", job.input.c_str(),
+  context.log(Verbosity::Normal, "%s: %zu segments (%s) in %.2f s", logName(job),
               summary.segments, typeSummary(summary.types).c_str(),
               timings["total"].get<double>());
   context.emit(record);
@@ -476,7 +483,11 @@ runStdin(Context& context)
   for (std::size_t index = 1; !context.stop.requested(); ++index) {
     PcdStreamSplitter::Result cut;
     {
-      std::ofstream out(staging, std::ios::binary | std::ios::trunc);
+      // Unbuffered: the staging file holds what has been read of the cloud, no less (the
+      // splitter writes whole chunks, so this costs few system calls).
+      std::ofstream out;
+      out.rdbuf()->pubsetbuf(nullptr, 0);
+      out.open(staging, std::ios::binary | std::ios::trunc);
       if (!out)
         throw FatalError("cannot create " + staging);
       cut = splitter.next(out);

@@ -5,7 +5,7 @@
 # restart with --once must process every input exactly once: all in done/, none left in
 # processing/, no temporaries in out/, every output complete and valid, one done record per
 # input over both runs. Then SIGTERM while a job runs: the job finishes, the node exits 0;
-# and SIGINT while idle exits 0 at once.
+# and SIGINT while idle exits 0 at once; SIGTERM in the middle of a stdin cloud finishes it.
 # Usage (from ctest): bash hps_node_restart.sh <lib dir> <build dir> <source dir>; HPS_BIN_DIR=<build>/apps
 set -euo pipefail
 
@@ -165,6 +165,26 @@ status=0
 wait "$NODE_PID" || status=$?
 NODE_PID=
 [[ $status -eq 0 ]] || fail "SIGINT while idle: exit status $status"
+
+# --- SIGTERM in the middle of a stdin cloud: the cloud is read to its end and processed -------
+mkfifo "$WORK/stdin.fifo"
+"$NODE" --stdin --output-dir "$WORK/out_stdin" <"$WORK/stdin.fifo" >"$WORK/run5.jsonl" 2>"$WORK/run5.log" &
+NODE_PID=$!
+exec 7>"$WORK/stdin.fifo"
+head -c 1000 "$WORK/gen/part1.pcd" >&7
+# The node has read those bytes when its staging file holds them.
+staged() { [[ $(stat -c %s "$WORK/out_stdin/.hps_node_stdin.pcd" 2>/dev/null || echo 0) -eq 1000 ]]; }
+wait_for 30 staged || fail "stdin: the node did not read the first bytes"
+kill -TERM "$NODE_PID"
+tail -c +1001 "$WORK/gen/part1.pcd" >&7 || fail "stdin: the node stopped reading in the middle of a cloud"
+exec 7>&- # more clouds could follow; the node must stop after this one anyway
+status=0
+wait "$NODE_PID" || status=$?
+NODE_PID=
+[[ $status -eq 0 ]] || fail "SIGTERM during a stdin cloud: exit status $status"
+[[ $(grep -c '"name":"stdin_000001","status":"done"' "$WORK/run5.jsonl") -eq 1 ]] ||
+  fail "SIGTERM during a stdin cloud: records $(cat "$WORK/run5.jsonl")"
+[[ -s "$WORK/out_stdin/stdin_000001.segments.json" ]] || fail "SIGTERM during a stdin cloud: no SEGMENTS.json"
 
 if [[ $FAILURES -ne 0 ]]; then
   echo "$FAILURES failure(s)"
