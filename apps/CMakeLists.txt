@@ -11,6 +11,9 @@ endfunction()
 
 hps_add_app(hps_generate hps_generate.cpp pcl_hierarchical_seg hps_generator pcl_common pcl_io)
 hps_add_app(hps_segment hps_segment.cpp pcl_hierarchical_seg pcl_common pcl_io)
+# --dendrogram-out: drawn here, PNG encoded by VTK's image writer (no rendering, no X)
+target_sources(hps_segment PRIVATE dendrogram/dendrogram.cpp)
+target_link_libraries(hps_segment PRIVATE VTK::IOImage VTK::CommonDataModel VTK::CommonCore)
 
 # hps_viewer: the window and its parts in viewer/ (VTK headers are slow: few files).
 hps_add_app(hps_viewer hps_viewer.cpp pcl_hierarchical_seg pcl_common pcl_io pcl_search

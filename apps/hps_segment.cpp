@@ -25,6 +25,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include "dendrogram/dendrogram.h"
+
 using namespace pcl::console;
 
 namespace {
@@ -133,6 +135,7 @@ printHelp(const char* program)
   printOption("--json FILE.json", "the segments: type, named parameters, PCL coefficients,");
   printOption("", "size, RMS; the parameters used, the timings");
   printOption("--tree-out FILE.json", "the cluster tree of Algorithm 1 (inner nodes)");
+  printOption("--dendrogram-out F", "a picture of the tree's last 300 merges, .png or .svg");
   printOption("--ascii", "write an ASCII PCD", "binary");
   printOption("--config FILE.yaml",
               "parameters from a YAML file (config/default.yaml lists all)");
@@ -158,8 +161,9 @@ printHelp(const char* program)
 }
 
 const std::set<std::string> kValueOptions = {
-  "-o",         "--json",    "--tree-out",  "--config",     "--cut",     "--epsilon",
-  "--segments", "--k-graph", "--k-normals", "--primitives", "--threads", "--set",
+  "-o",        "--json",     "--tree-out",       "--config",    "--cut",
+  "--epsilon", "--segments", "--k-graph",        "--k-normals", "--primitives",
+  "--threads", "--set",      "--dendrogram-out",
 };
 const std::set<std::string> kSwitches = {
   "--ascii", "--estimate-normals", "--print-config", "-q", "--quiet", "-v", "--verbose", "-h",
@@ -389,10 +393,15 @@ main(int argc, char** argv)
                                          std::to_string(args.inputs.size()) + " ('" +
                                          args.inputs[0] + "', '" + args.inputs[1] + "', ...)");
   const std::string input = args.inputs[0];
-  std::string output, json_output, tree_output;
+  std::string output, json_output, tree_output, dendrogram_output;
   parse_argument(argc, argv, "-o", output);
   parse_argument(argc, argv, "--json", json_output);
   parse_argument(argc, argv, "--tree-out", tree_output);
+  parse_argument(argc, argv, "--dendrogram-out", dendrogram_output);
+  if (!dendrogram_output.empty() && hps::lowerCaseExtension(dendrogram_output) != ".png" &&
+      hps::lowerCaseExtension(dendrogram_output) != ".svg")
+    return failure(kExitUsage,
+                   "--dendrogram-out " + dendrogram_output + ": name it .png or .svg");
   if (output.empty())
     return failure(kExitUsage, "missing -o OUTPUT.pcd");
   if (hps::lowerCaseExtension(output) != ".pcd")
@@ -402,7 +411,8 @@ main(int argc, char** argv)
   std::vector<std::string> taken = { input };
   for (const auto& [option, path] :
        { std::make_pair("-o", output), std::make_pair("--json", json_output),
-         std::make_pair("--tree-out", tree_output) }) {
+         std::make_pair("--tree-out", tree_output),
+         std::make_pair("--dendrogram-out", dendrogram_output) }) {
     if (path.empty())
       continue;
     const std::string problem = checkOutput(option, path, taken);
@@ -527,6 +537,23 @@ main(int argc, char** argv)
                     "the tree writer takes int indices");
       hps::writeTreeJson(tree_output, seg.getHierarchy(), seg.getFrame(),
                          seg.getTreePointIndices());
+    });
+  if (!dendrogram_output.empty())
+    writers.emplace_back(dendrogram_output, [&] {
+      std::vector<std::uint32_t> tree_labels; // the segment of every tree point
+      for (const pcl::index_t i : seg.getTreePointIndices())
+        tree_labels.push_back(labels[static_cast<std::size_t>(i)]);
+      hps_dendrogram::PictureOptions picture;
+      const bool epsilon_cut = params.cut == hps::CutMethod::StopAtFirstViolation ||
+                               params.cut == hps::CutMethod::SkipViolatingMerges;
+      picture.cut_rms = epsilon_cut ? params.epsilon : 0;
+      picture.title = fs::path(input).filename().string() + ": the last merges of " +
+                      std::to_string(seg.getTreePointIndices().size()) + " points, " +
+                      std::to_string(clusters.size()) + " segments (" +
+                      hps::toString(params.cut) + ")";
+      hps_dendrogram::writeDendrogram(
+          dendrogram_output,
+          hps_dendrogram::layoutDendrogram(seg.getHierarchy(), tree_labels, 300), picture);
     });
   // "Writing PATH [done, T ms]" a file; all or none of them stay.
   for (auto& [path, write] : writers)
