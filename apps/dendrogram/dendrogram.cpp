@@ -69,11 +69,8 @@ struct Layout
 pcl::RGB
 colourOf(std::uint32_t segment)
 {
-  if (segment == kMixed) {
-    pcl::RGB grey;
-    grey.r = grey.g = grey.b = 120;
-    return grey;
-  }
+  if (segment == kMixed)
+    return pcl::RGB(120, 120, 120);
   return pcl::segmentColour(segment);
 }
 
@@ -170,16 +167,6 @@ struct Raster
   }
 };
 
-pcl::RGB
-rgb(std::uint8_t r, std::uint8_t g, std::uint8_t b)
-{
-  pcl::RGB c;
-  c.r = r;
-  c.g = g;
-  c.b = b;
-  return c;
-}
-
 /// The decades 10^k within the plot's range, as k.
 std::vector<int>
 decades(const Frame& f)
@@ -196,7 +183,7 @@ writePng(const std::string& path, const Dendrogram& d, const PictureOptions& o)
 {
   const Frame f(d, o);
   Raster image(o.width, o.height);
-  const pcl::RGB axis = rgb(60, 60, 60), light = rgb(225, 225, 225);
+  const pcl::RGB axis = pcl::RGB(60, 60, 60), light = pcl::RGB(225, 225, 225);
   for (const int k : decades(f)) {
     const double y = f.y(std::pow(10.0, k));
     image.fill(f.left, y, o.width - f.right, y, light);
@@ -219,7 +206,7 @@ writePng(const std::string& path, const Dendrogram& d, const PictureOptions& o)
   if (o.cut_rms > 0) {
     const double y = f.y(o.cut_rms);
     for (double x = f.left; x < o.width - f.right; x += 12)
-      image.line(x, y, std::min(x + 6, o.width - f.right), y, rgb(220, 0, 0));
+      image.line(x, y, std::min(x + 6, o.width - f.right), y, pcl::RGB(220, 0, 0));
   }
 
   auto data = vtkSmartPointer<vtkImageData>::New();
@@ -300,7 +287,7 @@ writeSvg(const std::string& path, const Dendrogram& d, const PictureOptions& o)
                  escaped(o.title).c_str());
     for (const int k : decades(f)) {
       const double y = f.y(std::pow(10.0, k));
-      line("grid", f.left, y, o.width - f.right, y, rgb(225, 225, 225));
+      line("grid", f.left, y, o.width - f.right, y, pcl::RGB(225, 225, 225));
       std::fprintf(out, "<text x=\"%.0f\" y=\"%.1f\" text-anchor=\"end\">1e%d</text>\n",
                    f.left - 6, y + 4, k);
     }
@@ -308,8 +295,8 @@ writeSvg(const std::string& path, const Dendrogram& d, const PictureOptions& o)
                  "<text transform=\"translate(14 %.0f) rotate(-90)\" text-anchor=\"middle\">"
                  "relative RMS (of the bounding-box diagonal)</text>\n",
                  0.5 * (f.top + f.base()));
-    line("axis", f.left, f.top, f.left, f.base(), rgb(60, 60, 60));
-    line("axis", f.left, f.base(), o.width - f.right, f.base(), rgb(60, 60, 60));
+    line("axis", f.left, f.top, f.left, f.base(), pcl::RGB(60, 60, 60));
+    line("axis", f.left, f.base(), o.width - f.right, f.base(), pcl::RGB(60, 60, 60));
     if (o.cut_rms > 0)
       std::fprintf(out,
                    "<line class=\"cut\" x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "

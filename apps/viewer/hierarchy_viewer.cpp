@@ -50,22 +50,12 @@ const double kWhite[3] = { 1, 1, 1 };
 const double kGrey[3] = { 0.7, 0.7, 0.7 };
 const double kHighlight[3] = { 1, 0.9, 0 }; ///< the selection: bright yellow
 
-pcl::RGB
-rgb(std::uint8_t r, std::uint8_t g, std::uint8_t b)
-{
-  pcl::RGB c;
-  c.r = r;
-  c.g = g;
-  c.b = b;
-  return c;
-}
-
 /// A colour of the cloud behind a selection: the segment's, darkened towards grey.
 pcl::RGB
 dimmed(const pcl::RGB& c)
 {
   const auto dim = [](std::uint8_t v) { return static_cast<std::uint8_t>(0.3 * v + 25); };
-  return rgb(dim(c.r), dim(c.g), dim(c.b));
+  return pcl::RGB(dim(c.r), dim(c.g), dim(c.b));
 }
 
 const char*
@@ -495,7 +485,7 @@ HierarchyViewer::updateColours()
     const auto input = static_cast<std::size_t>(rows[p]);
     pcl::RGB c = pcl::segmentColour(labels[input]);
     if (selecting)
-      c = chosen[input] ? rgb(255, 230, 0) : dimmed(c);
+      c = chosen[input] ? pcl::RGB(255, 230, 0) : dimmed(c);
     (*display_)[p].r = c.r;
     (*display_)[p].g = c.g;
     (*display_)[p].b = c.b;
