@@ -1,12 +1,15 @@
 #pragma once
 /// \file bench_args.h
-/// \brief What the real-data evaluation tools (evaluate_shrec.cpp, evaluate_fit4cad.cpp) share:
-/// walking the command line, where the shared data lives, CSV output.
+/// \brief What the bench tools (evaluate_shrec.cpp, evaluate_fit4cad.cpp, the speed suite)
+/// share: walking the command line, comma-separated lists, where the shared data lives, CSV
+/// output.
 
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hps_bench {
 
@@ -17,6 +20,19 @@ dataDir(const std::string& sub)
 {
   const char* env = std::getenv("HPS_DATA_DIR");
   return std::string(env ? env : HPS_DEFAULT_DATA_DIR) + "/" + sub;
+}
+
+/// The non-empty fields of a comma-separated list ("10000,100000" -> {"10000", "100000"}).
+inline std::vector<std::string>
+splitList(const std::string& s)
+{
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty())
+      out.push_back(item);
+  return out;
 }
 
 /// A CSV file with its header line written, or a closed stream when `path` is empty.
