@@ -9,6 +9,7 @@
 //                    [--epsilon E] [--k-normals K] [--k-graph K] [--threads N] [--verbose]
 //                    [--csv FILE]
 #include <pcl_hierarchical_seg/core/dataset_readers.h>
+#include <pcl_hierarchical_seg/io/config.h>
 
 #include <chrono>
 #include <cstdio>
@@ -46,7 +47,8 @@ printHelp()
       "  --k-graph K        neighbours of the graph U (default %zu)\n"
       "  --threads N        OpenMP threads (default: all cores)\n"
       "  --verbose          stage timings; per true primitive its IoU and matched type\n"
-      "  --csv FILE         one row per cloud\n",
+      "  --csv FILE         one row per cloud\n"
+      "  --set NAME=VALUE   any parameter of config/default.yaml (repeatable)\n",
       hps_bench::dataDir("fit4cad_train").c_str(), d.epsilon, d.k_normals, d.k_graph);
 }
 
@@ -86,7 +88,14 @@ parse(int argc, char** argv)
       a.verbose = true;
     else if (r.is("--csv"))
       a.csv = r.value();
-    else if (r.is("--help") || r.is("-h")) {
+    else if (r.is("--set")) {
+      const std::string setting = r.value();
+      const std::size_t eq = setting.find('=');
+      if (eq == std::string::npos)
+        throw std::invalid_argument("--set wants NAME=VALUE, not '" + setting + "'");
+      hps::setParameter(a.params, setting.substr(0, eq),
+                        hps::parameterValueFromText(setting.substr(eq + 1)));
+    } else if (r.is("--help") || r.is("-h")) {
       printHelp();
       std::exit(0);
     } else

@@ -98,7 +98,7 @@ parse(int argc, char** argv)
     else if (k == "--superpoint-step")
       a.params.superpoint_normal_step = std::stod(value());
     else if (k == "--refine-first")
-      a.params.refine_before_joining = true;
+      a.params.refine_first_max_noise = 1; // always
     else if (k == "--splat")
       a.params.splat_weights = true;
     else if (k == "--no-sharpen")

@@ -28,13 +28,13 @@ cut: inlier_test               # inlier_test | stop_at_first_violation | skip_vi
 epsilon: 0.01                  # relative RMS threshold of the two epsilon cuts
 segment_count: 0               # segments of the segment_count cut
 distance_factor: 4             # inlier test: distance limit in noise levels
-distance_floor: 0.001          # inlier test: smallest distance limit (fraction of the diagonal)
+distance_floor: 0.002          # inlier test: smallest distance limit (fraction of the diagonal)
 inlier_fraction: 0.99          # inlier test: fraction of points within the distance limit
 max_normal_angle: 25           # inlier test: normal angle limit (degrees)
 normal_fraction: 0.9           # inlier test: fraction of normals within the angle limit
 noise_level: 0                 # noise level, fraction of the diagonal (0: measured on the cloud)
 merge_neighbours: true         # join adjacent segments one primitive explains
-refine_before_joining: false   # run Algorithm 2 before the joins as well as after
+refine_first_max_noise: 0.0005 # run Algorithm 2 before the joins too below this noise level (0: never, 1: always)
 segment_cost: 20               # description-length price of a segment in nats (0: off)
 min_segment_points: 20         # smaller segments dissolve into their neighbours (0: keep all)
 

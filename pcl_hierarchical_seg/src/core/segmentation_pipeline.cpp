@@ -72,6 +72,8 @@ validateParameters(const SegmentationParameters& p)
     fail("max_normal_angle must be in (0, 90] degrees");
   if (!(p.noise_level >= 0))
     fail("noise_level must be >= 0");
+  if (!(p.refine_first_max_noise >= 0))
+    fail("refine_first_max_noise must be >= 0");
 }
 
 PointGeometry
@@ -222,16 +224,26 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   ro.threads = params.threads;
   // Algorithm 2, with fragments (segments too small to be a feature) dissolved into their
   // neighbours.
+  // A segment the rounds shrink below the size is dissolved by a further round (a few at
+  // most: each can only leave smaller remnants of fewer segments).
   const auto refine = [&]() {
-    std::vector<bool> fragments;
-    if (params.min_segment_points > 0)
-      fragments = smallSegments(labels, params.min_segment_points);
-    if ((params.refine && params.refinement_rounds > 0) || !fragments.empty())
-      refineBoundaries(geometry.data, geometry.graph, labels, ro, nullptr,
-                       fragments.empty() ? nullptr : &fragments);
+    BoundaryRefinementOptions rounds = ro;
+    bool refined = !(params.refine && params.refinement_rounds > 0);
+    for (int pass = 0; pass < 4; ++pass) {
+      std::vector<bool> fragments;
+      if (params.min_segment_points > 0)
+        fragments = smallSegments(labels, params.min_segment_points);
+      const bool any = std::find(fragments.begin(), fragments.end(), true) != fragments.end();
+      if (refined && !any)
+        break;
+      refineBoundaries(geometry.data, geometry.graph, labels, rounds, nullptr,
+                       any ? &fragments : nullptr);
+      refined = true;
+      rounds.max_rounds = 1;
+    }
   };
   const bool joins = params.cut == CutMethod::InlierTest && params.merge_neighbours;
-  if (joins && params.refine_before_joining) {
+  if (joins && test.noise_level < params.refine_first_max_noise) {
     // Straighten the boundaries first: a segment's neighbour's points on its border (the
     // early merges' legacy) would otherwise fail the union's inlier test.
     t.cut += lap(clock);

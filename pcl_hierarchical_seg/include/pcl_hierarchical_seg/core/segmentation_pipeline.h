@@ -75,15 +75,20 @@ struct SegmentationParameters
   /// within max_normal_angle (degrees) for normal_fraction. noise_level > 0 overrides the
   /// level measured on the cloud (both relative to the diagonal).
   double distance_factor = 4.0;
-  double distance_floor = 1e-3;
+  double distance_floor = 2e-3;
   double inlier_fraction = 0.99;
   double max_normal_angle = 25.0;
   double normal_fraction = 0.9;
   double noise_level = 0;
   /// Join adjacent segments whose union passes the inlier test.
   bool merge_neighbours = true;
-  /// Run Algorithm 2 once before the joins as well as after them.
-  bool refine_before_joining = false;
+  /// Run Algorithm 2 before the joins as well as after them when the noise level (measured,
+  /// or noise_level) is below this fraction of the diagonal (0: never, 1: always). On clean
+  /// data it straightens the boundaries the early merges left, so that two pieces of one
+  /// narrow face pass the union's inlier test; under noise the moved points fragment the
+  /// segments instead (docs/SEGMENTATION.md has both measurements). The default is the noise
+  /// at which the inlier tolerance leaves its floor (distance_floor / distance_factor).
+  double refine_first_max_noise = 5e-4;
   /// Compare one primitive with two by description length (description_length.h), with
   /// this price per segment in nats; 0 or less: off.
   double segment_cost = 20.0;
