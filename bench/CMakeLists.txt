@@ -11,7 +11,9 @@ foreach(tool shrec fit4cad)
   target_compile_definitions(hps_eval_${tool} PRIVATE HPS_DEFAULT_DATA_DIR="${HPS_BENCH_DATA_DIR}")
   hps_set_warnings(hps_eval_${tool})
 endforeach()
-target_link_libraries(hps_eval_fit4cad PRIVATE pcl_hierarchical_seg) # --set: io/config.h
+# --set NAME=VALUE (bench_settings.h) reads the library's parameter table (io/config.h).
+target_link_libraries(hps_eval_fit4cad PRIVATE pcl_hierarchical_seg)
+target_link_libraries(hps_eval_generator PRIVATE pcl_hierarchical_seg)
 
 # Speed (docs/SPEED.md): hps_bench_speed times hps_segment end to end as a child process,
 # hps_bench_knn compares k-NN searches, hps_bench_plot draws the CSV with VTK's charts.

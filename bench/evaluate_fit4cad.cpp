@@ -9,7 +9,6 @@
 //                    [--epsilon E] [--k-normals K] [--k-graph K] [--threads N] [--verbose]
 //                    [--csv FILE]
 #include <pcl_hierarchical_seg/core/dataset_readers.h>
-#include <pcl_hierarchical_seg/io/config.h>
 
 #include <chrono>
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include <vector>
 
 #include "bench_args.h"
+#include "bench_settings.h"
 
 namespace {
 
@@ -88,14 +88,9 @@ parse(int argc, char** argv)
       a.verbose = true;
     else if (r.is("--csv"))
       a.csv = r.value();
-    else if (r.is("--set")) {
-      const std::string setting = r.value();
-      const std::size_t eq = setting.find('=');
-      if (eq == std::string::npos)
-        throw std::invalid_argument("--set wants NAME=VALUE, not '" + setting + "'");
-      hps::setParameter(a.params, setting.substr(0, eq),
-                        hps::parameterValueFromText(setting.substr(eq + 1)));
-    } else if (r.is("--help") || r.is("-h")) {
+    else if (r.is("--set"))
+      hps_bench::applySetting(a.params, r.value());
+    else if (r.is("--help") || r.is("-h")) {
       printHelp();
       std::exit(0);
     } else

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "bench_settings.h"
+
 namespace {
 std::vector<std::string>
 split(const std::string& s)
@@ -97,6 +99,8 @@ parse(int argc, char** argv)
       a.params.superpoint_radius = std::stod(value());
     else if (k == "--superpoint-step")
       a.params.superpoint_normal_step = std::stod(value());
+    else if (k == "--set")
+      hps_bench::applySetting(a.params, value());
     else if (k == "--refine-first")
       a.params.refine_first_max_noise = 1; // always
     else if (k == "--splat")

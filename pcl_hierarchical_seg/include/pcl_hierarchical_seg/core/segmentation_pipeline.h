@@ -86,9 +86,9 @@ struct SegmentationParameters
   /// or noise_level) is below this fraction of the diagonal (0: never, 1: always). On clean
   /// data it straightens the boundaries the early merges left, so that two pieces of one
   /// narrow face pass the union's inlier test; under noise the moved points fragment the
-  /// segments instead (docs/SEGMENTATION.md has both measurements). The default is the noise
-  /// at which the inlier tolerance leaves its floor (distance_floor / distance_factor).
-  double refine_first_max_noise = 5e-4;
+  /// segments instead (docs/SEGMENTATION.md has the measurements: better at 1e-4, worse at
+  /// 3e-4 of the diagonal; the default lies between).
+  double refine_first_max_noise = 2e-4;
   /// Compare one primitive with two by description length (description_length.h), with
   /// this price per segment in nats; 0 or less: off.
   double segment_cost = 20.0;
