@@ -2,24 +2,33 @@
 // it coloured by segment, with a selection that walks the cluster tree (paper section 6.1):
 // Shift+click a point, Ctrl+wheel to grow or shrink the selected cluster along its
 // leaf-to-root path, its boundary refined on the fly. --screenshot renders one image and
-// exits. This file parses arguments and reports; the window is apps/viewer/, the method the
-// library.
+// exits. A saved result (hps_segment's labelled PCD, with its SEGMENTS.json or not) is shown
+// as it was saved, over a recomputed tree. This file parses arguments, loads and reports;
+// the window is apps/viewer/, the method the library.
 
+#include <pcl_hierarchical_seg/core/segmentation.h>
 #include <pcl_hierarchical_seg/hierarchical_primitive_segmentation.h>
 #include <pcl_hierarchical_seg/io/cloud_io.h>
 #include <pcl_hierarchical_seg/io/config.h>
+#include <pcl_hierarchical_seg/io/segment_json.h>
+#include <pcl_hierarchical_seg/primitive_coefficients.h>
 
+#include <pcl/PCLPointCloud2.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
+#include <pcl/io/pcd_io.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -79,7 +88,10 @@ printHelp(const char* program)
              "Ctrl+wheel (or PageUp/PageDown) to grow or shrink the selection along the\n"
              "cluster tree.\n\n");
   print_info("Syntax is: %s INPUT [options]\n", program);
-  print_info("  INPUT is a .pcd, .ply or .xyz/.txt cloud (as for hps_segment). Options:\n");
+  print_info(
+      "  INPUT is a .pcd, .ply or .xyz/.txt cloud (as for hps_segment), or hps_segment's\n"
+      "  labelled PCD (a label field): its saved segments are shown, over a recomputed\n"
+      "  tree. Options:\n");
   const auto option = [](const char* name, const char* what, const std::string& fallback) {
     print_info("    %-22s  %s", name, what);
     if (!fallback.empty()) {
@@ -95,6 +107,7 @@ printHelp(const char* program)
   option("--epsilon E", "relative RMS threshold; selects stop_at_first_violation",
          std::to_string(defaults.epsilon).substr(0, 4));
   option("--segments N", "number of segments; selects segment_count", "");
+  option("--segments FILE.json", "hps_segment's SEGMENTS.json of a labelled INPUT", "");
   option("--k-graph K", "neighbours of the connectivity graph",
          std::to_string(defaults.k_graph));
   option("--k-normals K", "neighbours for normals", std::to_string(defaults.k_normals));
@@ -144,12 +157,25 @@ checkArguments(int argc, char** argv, std::string& input)
   return input.empty() ? "missing INPUT (see --help)" : "";
 }
 
-/// The defaults, then --config, then the options; --epsilon and --segments pick their cut
-/// unless --cut names one (as hps_segment does).
-hps::SegmentationParameters
-parameters(int argc, char** argv)
+/// The value of --segments when it names a SEGMENTS.json (ends in .json), else "".
+std::string
+segmentsJsonPath(int argc, char** argv)
 {
-  hps::SegmentationParameters params;
+  std::string value;
+  if (parse_argument(argc, argv, "--segments", value) < 0 ||
+      hps::lowerCaseExtension(value) != ".json")
+    return "";
+  return value;
+}
+
+/// `base` (the defaults, or a SEGMENTS.json's), then --config, then the options; --epsilon
+/// and --segments pick their cut unless --cut names one (as hps_segment does).
+hps::SegmentationParameters
+parameters(int argc, char** argv, const hps::SegmentationParameters& base)
+{
+  hps::SegmentationParameters params = base;
+  const bool segments_count =
+      segmentsJsonPath(argc, argv).empty() && find_argument(argc, argv, "--segments") >= 0;
   std::string value;
   if (parse_argument(argc, argv, "--config", value) >= 0)
     params = hps::readConfigFile(value);
@@ -163,7 +189,8 @@ parameters(int argc, char** argv)
     { "--threads", "threads" },
   };
   for (const auto& [option, name] : kNamed)
-    if (parse_argument(argc, argv, option, value) >= 0) {
+    if ((std::strcmp(option, "--segments") != 0 || segments_count) &&
+        parse_argument(argc, argv, option, value) >= 0) {
       try {
         hps::setParameter(params, name, hps::parameterValueFromText(value));
       } catch (const std::invalid_argument& e) {
@@ -171,7 +198,7 @@ parameters(int argc, char** argv)
       }
     }
   const bool cut_named = find_argument(argc, argv, "--cut") >= 0;
-  if (find_argument(argc, argv, "--segments") >= 0) {
+  if (segments_count) {
     if (cut_named && params.cut != hps::CutMethod::SegmentCount)
       throw std::invalid_argument("--segments needs --cut segment_count (or no --cut)");
     params.cut = hps::CutMethod::SegmentCount;
@@ -270,14 +297,217 @@ viewOptions(int argc, char** argv)
   return view;
 }
 
-/// "#rrggbb" of a segment's colour.
+/// "#rrggbb" of a colour.
 std::string
-hexColour(std::uint32_t label)
+hexColour(const pcl::RGB& c)
 {
-  const pcl::RGB c = pcl::segmentColour(label);
   char buffer[8];
   std::snprintf(buffer, sizeof buffer, "#%02x%02x%02x", c.r, c.g, c.b);
   return buffer;
+}
+
+// ---- a saved result ----------------------------------------------------------------------
+
+/// The label (and rgb) field of a labelled PCD, one value per point in file order.
+struct FileLabels
+{
+  std::vector<std::uint32_t> labels;
+  std::vector<std::uint32_t> rgb; ///< packed 0xRRGGBB; empty when the file has no rgb
+};
+
+bool
+hasField(const hps::LoadedCloud& cloud, const std::string& name)
+{
+  return std::find(cloud.fields.begin(), cloud.fields.end(), name) != cloud.fields.end();
+}
+
+/// Reads the label and rgb fields of a PCD that hps::loadCloud() has already checked.
+/// \throws hps::FileError
+FileLabels
+readFileLabels(const std::string& path, std::size_t points)
+{
+  pcl::PCLPointCloud2 blob;
+  const auto verbosity = pcl::console::getVerbosityLevel();
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  const int status = pcl::PCDReader().read(path, blob);
+  pcl::console::setVerbosityLevel(verbosity);
+  if (status < 0)
+    throw hps::FileError(path, "PCL cannot read its label field");
+  if (static_cast<std::size_t>(blob.width) * blob.height != points)
+    throw hps::FileError(path, "the label field has " +
+                                   std::to_string(blob.width * blob.height) + " values for " +
+                                   std::to_string(points) + " points");
+  const pcl::PCLPointField* label = nullptr;
+  const pcl::PCLPointField* rgb = nullptr;
+  for (const pcl::PCLPointField& f : blob.fields) {
+    if (f.name == "label")
+      label = &f;
+    else if (f.name == "rgb" || f.name == "rgba")
+      rgb = &f;
+  }
+  using F = pcl::PCLPointField;
+  if (label == nullptr || label->count != 1 ||
+      (label->datatype != F::UINT32 && label->datatype != F::INT32 &&
+       label->datatype != F::UINT16 && label->datatype != F::UINT8))
+    throw hps::FileError(path, "the label field is not one unsigned integer per point "
+                               "(hps_segment writes U 4)");
+  if (rgb != nullptr &&
+      (rgb->count != 1 || (rgb->datatype != F::UINT32 && rgb->datatype != F::FLOAT32)))
+    rgb = nullptr; // not PCL's packed colour: colour by label
+  FileLabels out;
+  out.labels.resize(points);
+  if (rgb != nullptr)
+    out.rgb.resize(points);
+  for (std::size_t p = 0; p < points; ++p) {
+    const std::uint8_t* point = blob.data.data() + p * blob.point_step;
+    std::uint32_t value = 0;
+    if (label->datatype == F::UINT8)
+      value = point[label->offset];
+    else if (label->datatype == F::UINT16) {
+      std::uint16_t v16;
+      std::memcpy(&v16, point + label->offset, sizeof v16);
+      value = v16;
+    } else
+      std::memcpy(&value, point + label->offset, sizeof value); // -1 (I 4) is kUnlabelled
+    out.labels[p] = value;
+    if (rgb != nullptr) {
+      std::memcpy(&value, point + rgb->offset, sizeof value);
+      out.rgb[p] = value & 0xFFFFFFu;
+    }
+  }
+  return out;
+}
+
+/// The saved segments of a labelled cloud, checked against the cloud and against
+/// SEGMENTS.json (when given), without primitives yet. \throws hps::FileError
+hps_viewer::SavedSegmentation
+savedSegments(const std::string& input, const hps::LoadedCloud& cloud, const FileLabels& file,
+              const std::string& json_path, const hps::SegmentsDocument* json)
+{
+  hps_viewer::SavedSegmentation saved;
+  const std::size_t n = cloud.points->size();
+  std::map<std::uint32_t, std::size_t> counts; // saved label -> points
+  std::size_t unassigned = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint32_t l = file.labels[p];
+    if (l == hps::kUnlabelled) {
+      ++unassigned;
+      continue;
+    }
+    if (!pcl::isFinite((*cloud.points)[p]))
+      throw hps::FileError(input, "point " + std::to_string(p) + " has the label " +
+                                      std::to_string(l) + " but no finite coordinates");
+    ++counts[l];
+  }
+  if (counts.empty())
+    throw hps::FileError(input, "every point is unassigned (label 4294967295): no saved "
+                                "segment to show");
+  std::map<std::uint32_t, std::uint32_t> index; // saved label -> segment here
+  for (const auto& [label, count] : counts) {
+    index[label] = static_cast<std::uint32_t>(saved.ids.size());
+    saved.ids.push_back(label);
+  }
+  saved.labels.assign(n, hps::kUnlabelled);
+  saved.clusters.resize(saved.ids.size());
+  for (std::size_t p = 0; p < n; ++p)
+    if (file.labels[p] != hps::kUnlabelled) {
+      saved.labels[p] = index[file.labels[p]];
+      saved.clusters[saved.labels[p]].indices.push_back(static_cast<pcl::index_t>(p));
+    }
+  // Colours: the file's rgb of each segment (the most common one), else segmentColour.
+  for (std::size_t s = 0; s < saved.ids.size(); ++s) {
+    pcl::RGB colour = pcl::segmentColour(saved.ids[s]);
+    if (!file.rgb.empty()) {
+      std::map<std::uint32_t, std::size_t> seen;
+      for (const pcl::index_t p : saved.clusters[s].indices)
+        ++seen[file.rgb[static_cast<std::size_t>(p)]];
+      const auto most = std::max_element(seen.begin(), seen.end(), [](auto& a, auto& b) {
+                          return a.second < b.second;
+                        })->first;
+      colour = pcl::RGB((most >> 16) & 0xFF, (most >> 8) & 0xFF, most & 0xFF);
+    }
+    saved.colours.push_back(colour);
+  }
+  const std::string name = fs::path(input).filename().string();
+  saved.source = name + " labels" + (file.rgb.empty() ? "" : " and colours");
+  if (unassigned > 0)
+    saved.source += ", " + std::to_string(unassigned) + " unassigned (grey)";
+  if (json == nullptr)
+    return saved;
+
+  // SEGMENTS.json must describe this very result.
+  const std::string json_name = fs::path(json_path).filename().string();
+  if (json->input.points != n)
+    throw hps::FileError(json_path, "describes a cloud of " +
+                                        std::to_string(json->input.points) + " points, " +
+                                        input + " has " + std::to_string(n));
+  if (json->segments.size() != saved.ids.size())
+    throw hps::FileError(json_path, "has " + std::to_string(json->segments.size()) +
+                                        " segments, the labels of " + input + " " +
+                                        std::to_string(saved.ids.size()));
+  saved.primitives.resize(saved.ids.size());
+  std::set<std::uint32_t> done;
+  for (const hps::SegmentRecord& record : json->segments) {
+    const auto it = index.find(record.id);
+    if (it == index.end() || !done.insert(record.id).second)
+      throw hps::FileError(json_path, "segment " + std::to_string(record.id) +
+                                          (it == index.end() ? " labels no point of " + input
+                                                             : " is listed twice"));
+    const std::size_t s = it->second;
+    if (record.n_points != counts[record.id])
+      throw hps::FileError(json_path, "segment " + std::to_string(record.id) + " has " +
+                                          std::to_string(record.n_points) + " points, " +
+                                          input + " labels " +
+                                          std::to_string(counts[record.id]) + " with it");
+    pcl::SegmentPrimitive& primitive = saved.primitives[s];
+    primitive.size = record.n_points;
+    if (record.primitive) {
+      primitive.type = hps::typeOf(*record.primitive);
+      primitive.coefficients = hps::toModelCoefficients(*record.primitive);
+      primitive.rms = record.rms;
+      primitive.fitted = true;
+    }
+  }
+  saved.details = "types, sizes and RMS from " + json_name;
+  return saved;
+}
+
+/// Fits every saved segment's primitive with the library's segment fit (as the method's
+/// final fits: the same types, floor and polish), on the recomputed geometry.
+void
+fitSavedSegments(const pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ>& seg,
+                 const hps::SegmentationParameters& params,
+                 hps_viewer::SavedSegmentation& saved)
+{
+  hps::SegmentFitOptions fit;
+  fit.primitives = params.primitives;
+  fit.selection.residual_floor = params.cost_floor;
+  fit.geometric_refinement = params.geometric_polish;
+  const pcl::Indices& rows = seg.getTreePointIndices(); // ascending input indices
+  const hps::PointData& data = seg.getPointGeometry().data;
+  saved.primitives.assign(saved.ids.size(), pcl::SegmentPrimitive());
+  for (std::size_t s = 0; s < saved.ids.size(); ++s) {
+    std::vector<hps::PointIndex> points; // tree points
+    double weight = 0;
+    for (const pcl::index_t i : saved.clusters[s].indices) {
+      const auto row = std::lower_bound(rows.begin(), rows.end(), i);
+      if (row == rows.end() || *row != i)
+        continue;
+      points.push_back(static_cast<hps::PointIndex>(row - rows.begin()));
+      weight += data.weights.empty() ? 1.0 : data.weights[points.back()];
+    }
+    pcl::SegmentPrimitive& primitive = saved.primitives[s];
+    primitive.size = saved.clusters[s].indices.size();
+    const hps::PrimitiveFit result =
+        hps::fitSegment(hps::PointSubset::of(data, points.data(), points.size()), fit);
+    if (!result.ok() || weight <= 0)
+      continue;
+    primitive.type = result.type();
+    primitive.coefficients = hps::toModelCoefficients(seg.getFrame().toInput(result.primitive));
+    primitive.rms = std::sqrt(result.residual / weight); // the frame's diagonal is 1
+    primitive.fitted = true;
+  }
+  saved.details = "types fitted here (no SEGMENTS.json given)";
 }
 
 } // namespace
@@ -297,10 +527,20 @@ main(int argc, char** argv)
   const std::string problem = checkArguments(argc, argv, input);
   if (!problem.empty())
     return failure(kExitUsage, problem);
+  // A saved SEGMENTS.json: read first, its parameters are the base of the recomputation.
+  const std::string json_path = segmentsJsonPath(argc, argv);
+  std::optional<hps::SegmentsDocument> json;
+  if (!json_path.empty()) {
+    try {
+      json = hps::readSegmentsJson(json_path);
+    } catch (const std::exception& e) {
+      return failure(kExitInput, e.what());
+    }
+  }
   hps::SegmentationParameters params;
   ViewOptions view;
   try {
-    params = parameters(argc, argv);
+    params = parameters(argc, argv, json ? json->parameters : hps::SegmentationParameters());
     view = viewOptions(argc, argv);
   } catch (const std::exception& e) { // a bad option or config file
     return failure(kExitUsage, e.what());
@@ -325,6 +565,40 @@ main(int argc, char** argv)
   print_value("%zu", cloud.points->size());
   print_info(" points (%zu valid), normals %s]\n", cloud.valid_points,
              use_normals ? "from the file" : "estimated");
+  // A saved result: hps_segment's labelled PCD (label and rgb fields; the generator's
+  // ground truth has a label but no rgb), or any labelled PCD with its SEGMENTS.json; checked
+  // against the cloud and the JSON before the long part.
+  std::optional<hps_viewer::SavedSegmentation> saved;
+  try {
+    const bool labelled = hasField(cloud, "label") && cloud.format.rfind("pcd", 0) == 0;
+    if (!labelled && json)
+      throw hps::FileError(input, "has no label field: --segments " + json_path +
+                                      " needs hps_segment's labelled PCD (its -o output)");
+    if (labelled && !json && !hasField(cloud, "rgb"))
+      print_info("(%s: a label field without rgb is not hps_segment's output: segmenting "
+                 "it)\n",
+                 input.c_str());
+    else if (labelled)
+      saved = savedSegments(input, cloud, readFileLabels(input, cloud.points->size()),
+                            json_path, json ? &*json : nullptr);
+  } catch (const std::exception& e) {
+    return failure(kExitInput, e.what());
+  }
+  if (saved) {
+    print_highlight("Saved result ");
+    print_info("(");
+    print_value("%zu", saved->ids.size());
+    print_info(" segments: %s%s%s): shown as saved; the hierarchy is recomputed for the "
+               "walk%s\n",
+               saved->source.c_str(), json ? ", " : "",
+               json ? ("segments from " + json_path).c_str() : "",
+               json ? " with its parameters" : "");
+    if (json && json->input.normals == "from file" && !use_normals)
+      print_warn("[hps_viewer] %s was segmented with its file's normals; the labelled cloud "
+                 "has none, so the recomputed tree uses estimated ones and may differ from "
+                 "hps_segment's\n",
+                 json->input.path.c_str());
+  }
   if (view.select >= static_cast<long>(cloud.points->size()))
     return failure(kExitUsage, "--select " + std::to_string(view.select) + ": " + input +
                                    " has " + std::to_string(cloud.points->size()) + " points");
@@ -370,7 +644,20 @@ main(int argc, char** argv)
   print_value("%g", tt.toc());
   print_info(" ms : ");
   print_value("%zu", clusters.size());
-  print_info(" segments]\n");
+  print_info(" segments%s]\n", saved ? " in the live cut of the recomputed tree" : "");
+  if (saved && !json) {
+    tt.tic();
+    print_highlight("Fitting ");
+    print_info("the saved segments ");
+    fitSavedSegments(seg, params, *saved);
+    print_info("[done, ");
+    print_value("%g", tt.toc());
+    print_info(" ms]\n");
+  }
+  if (saved)
+    print_info("Showing the SAVED segmentation (%zu segments, %s); the cut keys [ ] m switch "
+               "to a live cut of the recomputed tree\n",
+               saved->ids.size(), saved->details.c_str());
 
   hps_viewer::ViewerOptions options;
   options.input = input;
@@ -380,7 +667,8 @@ main(int argc, char** argv)
   options.text = !find_switch(argc, argv, "--no-text");
   options.back_faces = find_switch(argc, argv, "--back-faces");
   options.turn = view.turn;
-  hps_viewer::HierarchyViewer viewer(seg, cloud.points, std::move(clusters), options);
+  hps_viewer::HierarchyViewer viewer(seg, cloud.points, std::move(clusters), options,
+                                     std::move(saved));
   if (view.select >= 0) {
     if (!viewer.selectPoint(static_cast<pcl::index_t>(view.select)))
       return failure(kExitUsage, "--select " + std::to_string(view.select) +
@@ -406,9 +694,11 @@ main(int argc, char** argv)
     // For scripts: what the image should show.
     std::string colours;
     for (std::size_t s = 0; s < viewer.segmentCount(); ++s)
-      colours += (s ? "," : "") + hexColour(static_cast<std::uint32_t>(s));
-    std::printf("segments: %zu\nsegment colours: %s\nselected points: %zu\n",
-                viewer.segmentCount(), colours.c_str(), viewer.selection().size());
+      colours += (s ? "," : "") + hexColour(viewer.segmentColour(s));
+    std::printf("segmentation: %s\nsegments: %zu\nsegment colours: %s\nselected points: "
+                "%zu\n",
+                viewer.showingSaved() ? "saved" : "live", viewer.segmentCount(),
+                colours.c_str(), viewer.selection().size());
     return 0;
   }
   hps_viewer::HierarchyViewer::printKeys();

@@ -48,7 +48,10 @@ constexpr double kKeptShare = 0.75;
 constexpr double kZoom = 1.3; ///< the first view: closer than resetCamera's margin
 const double kWhite[3] = { 1, 1, 1 };
 const double kGrey[3] = { 0.7, 0.7, 0.7 };
-const double kHighlight[3] = { 1, 0.9, 0 }; ///< the selection: bright yellow
+const double kHighlight[3] = { 1, 0.9, 0 };     ///< the selection: bright yellow
+const double kSavedText[3] = { 0.55, 0.85, 1 }; ///< the note that the saved segments show
+/// Points without a segment: grey, as black would vanish into the background.
+const pcl::RGB kUnassigned(128, 128, 128);
 
 /// A colour of the cloud behind a selection: the segment's, darkened towards grey.
 pcl::RGB
@@ -101,11 +104,15 @@ typeCounts(const std::vector<pcl::SegmentPrimitive>& primitives)
 HierarchyViewer::HierarchyViewer(Segmentation& segmentation,
                                  pcl::PointCloud<pcl::PointXYZ>::ConstPtr cloud,
                                  std::vector<pcl::PointIndices> clusters,
-                                 const ViewerOptions& options) :
+                                 const ViewerOptions& options,
+                                 std::optional<SavedSegmentation> saved) :
   segmentation_(segmentation),
   cloud_(std::move(cloud)), options_(options), params_(segmentation.getParameters()),
-  clusters_(std::move(clusters)), hide_back_faces_(!options.back_faces)
+  clusters_(std::move(clusters)), saved_(std::move(saved)),
+  hide_back_faces_(!options.back_faces)
 {
+  if (saved_ && saved_->labels.size() != cloud_->size())
+    throw std::invalid_argument("the saved labels do not match the cloud's points");
   const pcl::Indices& rows = segmentation_.getTreePointIndices();
   tree_points_.reset(new pcl::PointCloud<pcl::PointXYZ>);
   display_.reset(new pcl::PointCloud<pcl::PointXYZRGB>);
@@ -303,7 +310,7 @@ HierarchyViewer::selectPoint(pcl::index_t index)
     return false;
   picked_ = index;
   steps_ = std::move(steps);
-  const std::vector<std::uint32_t>& labels = segmentation_.getPointLabels();
+  const std::vector<std::uint32_t>& labels = shownLabels();
   step_ = startingStep(tree, steps_, segmentation_.getTreePointIndices(), labels,
                        labels[static_cast<std::size_t>(index)]);
   refineSelection();
@@ -377,9 +384,48 @@ HierarchyViewer::sizeDescription() const
 
 // ---- the cut ---------------------------------------------------------------------------
 
+const std::vector<std::uint32_t>&
+HierarchyViewer::shownLabels() const
+{
+  return showingSaved() ? saved_->labels : segmentation_.getPointLabels();
+}
+
+const std::vector<pcl::SegmentPrimitive>&
+HierarchyViewer::shownPrimitives() const
+{
+  return showingSaved() ? saved_->primitives : segmentation_.getSegmentPrimitives();
+}
+
+pcl::RGB
+HierarchyViewer::segmentColour(std::size_t s) const
+{
+  if (showingSaved())
+    return s < saved_->colours.size() ? saved_->colours[s] : kUnassigned;
+  return pcl::segmentColour(static_cast<std::uint32_t>(s));
+}
+
+pcl::RGB
+HierarchyViewer::labelColour(std::uint32_t label) const
+{
+  return label == hps::kUnlabelled ? kUnassigned : segmentColour(label);
+}
+
+void
+HierarchyViewer::leaveSaved()
+{
+  if (!showingSaved())
+    return;
+  showing_saved_ = false;
+  print_info("Leaving the saved segmentation (%s): the cut keys show live cuts of the "
+             "recomputed tree from now on\n",
+             saved_->source.c_str());
+}
+
 std::string
 HierarchyViewer::cutDescription() const
 {
+  if (showingSaved())
+    return "the saved segmentation ([ ] m: live cut of the recomputed tree)";
   switch (params_.cut) {
   case hps::CutMethod::InlierTest:
     return format("inlier_test, distance factor %.3g", params_.distance_factor);
@@ -395,6 +441,7 @@ HierarchyViewer::cutDescription() const
 void
 HierarchyViewer::changeCut(int direction)
 {
+  leaveSaved();
   const hps::SegmentationParameters previous = params_;
   const double factor = direction > 0 ? 1.5 : 1 / 1.5;
   switch (params_.cut) {
@@ -419,6 +466,8 @@ HierarchyViewer::changeCut(int direction)
 void
 HierarchyViewer::nextCutMethod()
 {
+  const std::size_t shown = segmentCount(); // segment_count starts at what is shown
+  leaveSaved();
   const hps::SegmentationParameters previous = params_;
   switch (params_.cut) {
   case hps::CutMethod::InlierTest:
@@ -429,7 +478,7 @@ HierarchyViewer::nextCutMethod()
     break;
   case hps::CutMethod::SkipViolatingMerges:
     params_.cut = hps::CutMethod::SegmentCount;
-    params_.segment_count = std::max<std::size_t>(clusters_.size(), 1); // start where we are
+    params_.segment_count = std::max<std::size_t>(shown, 1); // start where we are
     break;
   case hps::CutMethod::SegmentCount:
     params_.cut = hps::CutMethod::InlierTest;
@@ -475,7 +524,7 @@ HierarchyViewer::recut(const hps::SegmentationParameters& previous)
 void
 HierarchyViewer::updateColours()
 {
-  const std::vector<std::uint32_t>& labels = segmentation_.getPointLabels();
+  const std::vector<std::uint32_t>& labels = shownLabels();
   const pcl::Indices& rows = segmentation_.getTreePointIndices();
   std::vector<bool> chosen(cloud_->size(), false);
   for (const pcl::index_t i : selected_)
@@ -483,7 +532,7 @@ HierarchyViewer::updateColours()
   const bool selecting = !selected_.empty();
   for (std::size_t p = 0; p < rows.size(); ++p) {
     const auto input = static_cast<std::size_t>(rows[p]);
-    pcl::RGB c = pcl::segmentColour(labels[input]);
+    pcl::RGB c = labelColour(labels[input]);
     if (selecting)
       c = chosen[input] ? pcl::RGB(255, 230, 0) : dimmed(c);
     (*display_)[p].r = c.r;
@@ -510,11 +559,12 @@ HierarchyViewer::updateShapes()
   shape_ids_.clear();
   if (!shapes_)
     return;
-  const std::vector<pcl::SegmentPrimitive>& primitives = segmentation_.getSegmentPrimitives();
-  for (std::size_t s = 0; s < primitives.size() && s < clusters_.size(); ++s) {
+  const std::vector<pcl::SegmentPrimitive>& primitives = shownPrimitives();
+  const std::vector<pcl::PointIndices>& clusters = shownClusters();
+  for (std::size_t s = 0; s < primitives.size() && s < clusters.size(); ++s) {
     const std::string id = "primitive_" + std::to_string(s);
-    if (addPrimitiveShape(*viewer_, primitives[s], *cloud_, clusters_[s].indices, id,
-                          pcl::segmentColour(static_cast<std::uint32_t>(s)), kShapeOpacity))
+    if (addPrimitiveShape(*viewer_, primitives[s], *cloud_, clusters[s].indices, id,
+                          segmentColour(s), kShapeOpacity))
       shape_ids_.push_back(id);
   }
 }
@@ -545,14 +595,24 @@ HierarchyViewer::updateTexts()
   const int height = size[1] > 0 ? size[1] : options_.height;
 
   // Top left: what is shown, then one line per segment in its colour (the legend).
-  const std::vector<pcl::SegmentPrimitive>& primitives = segmentation_.getSegmentPrimitives();
+  const std::vector<pcl::SegmentPrimitive>& primitives = shownPrimitives();
   int y = height - 24;
   addText(format("%s: %zu points, %zu segments (%s)",
                  fs::path(options_.input).filename().c_str(), tree_points_->size(),
                  primitives.size(), typeCounts(primitives).c_str()),
           10, y, 15, kWhite, false);
+  if (showingSaved()) {
+    y -= 18;
+    addText(format("SAVED segmentation: %s, %s; the tree is recomputed", saved_->source.c_str(),
+                   saved_->details.c_str()),
+            10, y, 13, kSavedText, false);
+  } else if (saved_) {
+    y -= 18;
+    addText("LIVE cut of the recomputed tree (not the saved segmentation)", 10, y, 13,
+            kSavedText, false);
+  }
   const int line = 15;
-  const int rows = std::max(1, (height - 24 - 110) / line);
+  const int rows = std::max(1, (y - 110) / line);
   y -= 6;
   for (std::size_t s = 0; s < primitives.size(); ++s) {
     y -= line;
@@ -561,9 +621,10 @@ HierarchyViewer::updateTexts()
               true);
       break;
     }
-    const pcl::RGB c = pcl::segmentColour(static_cast<std::uint32_t>(s));
+    const pcl::RGB c = segmentColour(s);
     const double rgb[3] = { c.r / 255.0, c.g / 255.0, c.b / 255.0 };
-    addText(format("%3zu %-9s %7zu pts  rms %.1e", s, typeName(primitives[s]),
+    const std::size_t id = showingSaved() ? saved_->ids[s] : s;
+    addText(format("%3zu %-9s %7zu pts  rms %.1e", id, typeName(primitives[s]),
                    primitives[s].size, primitives[s].rms),
             10, y, 13, rgb, true);
   }
@@ -641,7 +702,7 @@ HierarchyViewer::saveSelection()
   std::error_code ec;
   fs::path path;
   do
-    path = fs::current_path(ec) / ("selection_" + std::to_string(saved_++) + ".pcd");
+    path = fs::current_path(ec) / ("selection_" + std::to_string(selections_saved_++) + ".pcd");
   while (fs::exists(path, ec));
   pcl::PointCloud<pcl::PointXYZ> points;
   for (const pcl::index_t i : selected_)

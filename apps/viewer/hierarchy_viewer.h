@@ -14,7 +14,9 @@
 #include <pcl/point_types.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +47,21 @@ struct ViewerOptions
   double turn = 0;         ///< degrees the first view is turned about the vertical (180: back)
 };
 
+/// A segmentation read back from files (hps_segment's labelled PCD, and its SEGMENTS.json when
+/// given), shown as it was saved until a cut key switches to a live cut of the recomputed
+/// tree.
+struct SavedSegmentation
+{
+  std::string source;  ///< what it was read from, for the texts ("plate_seg.pcd labels")
+  std::string details; ///< where the types come from ("types from plate.json", "fitted here")
+  /// Per input point: the index of its segment here, or hps::kUnlabelled.
+  std::vector<std::uint32_t> labels;
+  std::vector<std::uint32_t> ids;                ///< the saved label of each segment
+  std::vector<pcl::RGB> colours;                 ///< each segment's saved colour
+  std::vector<pcl::SegmentPrimitive> primitives; ///< type, size, relative RMS, coefficients
+  std::vector<pcl::PointIndices> clusters;       ///< each segment's input indices, ascending
+};
+
 class HierarchyViewer
 {
 public:
@@ -53,8 +70,11 @@ public:
   /// Opens the window on a segmentation that extract() has run on.
   /// \param cloud the segmentation's input cloud.
   /// \param clusters what extract() returned (not empty).
+  /// \param saved a saved segmentation to show first instead of the live cut (labels over
+  ///        the same input points), or none.
   HierarchyViewer(Segmentation& segmentation, pcl::PointCloud<pcl::PointXYZ>::ConstPtr cloud,
-                  std::vector<pcl::PointIndices> clusters, const ViewerOptions& options);
+                  std::vector<pcl::PointIndices> clusters, const ViewerOptions& options,
+                  std::optional<SavedSegmentation> saved = std::nullopt);
   ~HierarchyViewer();
   HierarchyViewer(const HierarchyViewer&) = delete;
   HierarchyViewer&
@@ -108,10 +128,20 @@ public:
   void
   run();
 
+  /// The segments shown: the saved ones until a cut key is pressed, then the live cut's.
   std::size_t
   segmentCount() const
   {
-    return clusters_.size();
+    return shownClusters().size();
+  }
+  /// The colour segment s is drawn in (the saved colour while the saved segmentation shows).
+  pcl::RGB
+  segmentColour(std::size_t s) const;
+  /// Whether the saved segmentation is shown (not yet replaced by a live cut).
+  bool
+  showingSaved() const
+  {
+    return saved_ && showing_saved_;
   }
   /// The selected points, ascending input indices: the node's after the local refinement,
   /// or the node's as they are in the tree when the refinement keeps fewer than 3/4 of
@@ -162,6 +192,22 @@ private:
   frontMostPoint(const Eigen::Vector3f& picked) const;
   std::string
   cutDescription() const;
+  /// The shown segmentation: saved or live (the class's last extract()).
+  const std::vector<std::uint32_t>&
+  shownLabels() const;
+  const std::vector<pcl::SegmentPrimitive>&
+  shownPrimitives() const;
+  const std::vector<pcl::PointIndices>&
+  shownClusters() const
+  {
+    return showingSaved() ? saved_->clusters : clusters_;
+  }
+  /// The colour of a point's label in shownLabels() (grey for unassigned points).
+  pcl::RGB
+  labelColour(std::uint32_t label) const;
+  /// Before the first live cut replaces the saved segmentation: says so.
+  void
+  leaveSaved();
   /// "445 points, 441 after local refinement".
   std::string
   sizeDescription() const;
@@ -170,7 +216,9 @@ private:
   pcl::PointCloud<pcl::PointXYZ>::ConstPtr cloud_;
   ViewerOptions options_;
   hps::SegmentationParameters params_;
-  std::vector<pcl::PointIndices> clusters_;
+  std::vector<pcl::PointIndices> clusters_; ///< the live cut's
+  std::optional<SavedSegmentation> saved_;
+  bool showing_saved_ = true; ///< with saved_: until a cut key is pressed
 
   std::shared_ptr<pcl::visualization::PCLVisualizer> viewer_;
   pcl::PointCloud<pcl::PointXYZ>::Ptr tree_points_; ///< the valid points, in tree order
@@ -192,7 +240,7 @@ private:
   Eigen::Vector3d culled_eye_; ///< the camera position of the last culling
   double spacing_ = 0;         ///< the sampling distance, input units
   std::vector<std::string> shape_ids_, text_ids_;
-  int saved_ = 0; ///< selection files written, for the next number
+  int selections_saved_ = 0; ///< selection files written, for the next number
 };
 
 } // namespace hps_viewer
