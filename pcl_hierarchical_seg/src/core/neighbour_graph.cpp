@@ -324,7 +324,10 @@ computeKnnTable(const std::vector<Eigen::Vector3d>& positions, std::size_t k, in
     for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
       const std::size_t i = static_cast<std::size_t>(ii);
       const BPoint query(positions[i].x(), positions[i].y(), positions[i].z());
-      for (std::size_t m = k + 1;; m = std::min(2 * m, n)) {
+      // The point itself, its k neighbours and one more: finishKnnRow needs a returned point
+      // beyond the k-th to know that no tie with it is missing (with k + 1, every row would
+      // be searched twice).
+      for (std::size_t m = std::min(k + 2, n);; m = std::min(2 * m, n)) {
         found.clear();
         tree.query(bgi::nearest(query, static_cast<unsigned>(m)), std::back_inserter(found));
         candidates.clear();

@@ -73,7 +73,9 @@ hps::computeKnnTable(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& i
       try {
         const PointT& query = cloud[indices[i]];
         const Eigen::Vector3d q = position(indices[i]);
-        for (std::size_t m = table.k + 1;; m *= 2) {
+        // Itself, k neighbours and one more to rule out a tie at the k-th place (k + 1 would
+        // always need a second search).
+        for (std::size_t m = table.k + 2;; m *= 2) {
           found.clear();
           search->nearestKSearch(query, static_cast<int>(m), found, found_d2);
           candidates.clear();
