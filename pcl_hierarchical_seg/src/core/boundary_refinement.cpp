@@ -45,6 +45,7 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
   });
   std::vector<std::optional<Primitive>> primitive(label_count);
   std::vector<std::vector<PointIndex>> members(label_count);
+  std::vector<std::uint8_t> pending(n); // to be looked at in the coming sweeps
   for (int round = 0; round < options.max_rounds; ++round) {
     ++result.rounds;
     // 1. The best-fitting primitive of every cluster that may take part.
@@ -68,13 +69,28 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
                           : std::numeric_limits<double>::infinity();
     };
 
-    // 2. Boundary points jump to the nearest adjacent primitive, sweep after sweep.
+    // 2. Boundary points jump to the nearest adjacent primitive, sweep after sweep. A point's
+    // choice depends only on its own and its neighbours' labels (the primitives are fixed
+    // within a round), and a point that has just moved would not move again among the same
+    // labels, so a point is looked at again only once a neighbour has moved (U is symmetric:
+    // the points that see p are p's neighbours). Interior points (no neighbour in another
+    // movable cluster) cannot move and cost no distance. Same moves, same order as visiting
+    // every point in every sweep.
+    std::fill(pending.begin(), pending.end(), std::uint8_t{ 1 });
     std::size_t moved_this_round = 0;
     for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
       std::size_t moved = 0;
       for (const PointIndex p : sweep_order) {
+        if (!pending[p])
+          continue;
+        pending[p] = 0;
         const std::uint32_t own = labels[p];
         if (!isMovable(movable, own))
+          continue;
+        bool boundary = false;
+        for (const PointIndex* q = graph.begin(p); q != graph.end(p) && !boundary; ++q)
+          boundary = labels[*q] != own && isMovable(movable, labels[*q]);
+        if (!boundary)
           continue;
         const Eigen::Vector3d& x = data.positions[p];
         std::uint32_t best = own;
@@ -92,6 +108,8 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
         if (best != own) {
           labels[p] = best;
           ++moved;
+          for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
+            pending[*q] = 1;
         }
       }
       moved_this_round += moved;
