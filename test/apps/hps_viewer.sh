@@ -5,7 +5,10 @@
 # hps_segment finds; the legend holds every colour; a selection walked to the root highlights
 # the whole part; keys change the cut (the same segments as hps_segment with that cut), show
 # the fitted shapes and the normals, and save the selection as a PCD; bad arguments, a bad
-# input and a missing X display fail with their exit status and a one-line message.
+# input and a missing X display fail with their exit status and a one-line message. A saved
+# result (hps_segment's labelled PCD, with its SEGMENTS.json or not) shows the saved segments
+# in the saved colours, 'm' leaves them for a live cut, and saved files that do not match
+# their cloud fail with exit status 2.
 # Skipped (exit 0, "SKIP" printed) only when xvfb-run is not installed
 # (scripts/install_deps.sh installs it).
 # Usage (from ctest): bash hps_viewer.sh <lib dir> <build dir> <source dir>; HPS_BIN_DIR=<build>/apps
@@ -186,6 +189,99 @@ if view 0 save "$WORK/plate.pcd" --screenshot save.png --size 640x512 --select 1
   fi
 fi
 
+# --- a saved result: hps_segment's labelled PCD, with its SEGMENTS.json or not --------------
+# Saved with --segments 5, which the viewer's own cut (inlier_test) does not give: the picture
+# must show the 5 saved segments in hps_segment's rgb colours.
+"$SEG" "$WORK/plate.pcd" -o "$WORK/saved.pcd" --json "$WORK/saved.json" --quiet --ascii --segments 5
+SAVED=$(count_json "$WORK/saved.json")
+# the rgb of each label in the ASCII PCD (x y z rgb label), label order; one rgb per label
+SAVED_COLOURS=$(python3 -c '
+import sys
+rows = [l.split() for l in open(sys.argv[1]) if l[:1] in "-0123456789"]
+colour = {}
+for r in rows:
+    if r[4] != "4294967295":
+        colour.setdefault(int(r[4]), set()).add("#%06x" % int(r[3]))
+assert all(len(c) == 1 for c in colour.values()), "a label with several colours"
+print(",".join(colour[l].pop() for l in sorted(colour)))' "$WORK/saved.pcd")
+[[ $(tr ',' '\n' <<<"$SAVED_COLOURS" | wc -l) -eq $SAVED ]] ||
+  fail "saved.pcd has the colours $SAVED_COLOURS for $SAVED segments"
+view 0 saved_front "$WORK/saved.pcd" --segments "$WORK/saved.json" --screenshot saved_front.png \
+  --no-text --size 1024x800 || true
+view 0 saved_back "$WORK/saved.pcd" --segments "$WORK/saved.json" --screenshot saved_back.png \
+  --no-text --size 1024x800 --turn 180 || true
+if [[ -s "$WORK/saved_front.png" && -s "$WORK/saved_back.png" ]]; then
+  [[ $(printed saved_front segmentation) == saved && $(printed saved_front segments) -eq $SAVED ]] ||
+    fail "the saved result shows the $(printed saved_front segmentation) segmentation, $(printed saved_front segments) segments (saved: $SAVED)"
+  [[ $(printed saved_front "segment colours") == "$SAVED_COLOURS" ]] ||
+    fail "segment colours $(printed saved_front "segment colours"), saved.pcd's rgb $SAVED_COLOURS"
+  grep -q "^Showing the SAVED segmentation ($SAVED segments, types, sizes and RMS from saved.json)" \
+    "$WORK/saved_front.out" || fail "stdout does not say the saved segmentation is shown"
+  stats saved_front
+  stats saved_back
+  shown=$(shown_colours "$SAVED_COLOURS" saved_front saved_back | wc -l)
+  [[ $shown -eq $SAVED ]] || fail "front and back show $shown of the $SAVED saved colours"
+  # and no other colour: apart from the points' blended edges (each well under 1 % of the
+  # part), every colour is the background or a saved one, and the saved ones cover the part
+  for v in saved_front saved_back; do
+    read -r others covered < <(awk -v list="$SAVED_COLOURS" '
+      BEGIN { n = split(list, c, ","); for (i = 1; i <= n; i++) saved[c[i]] = 1 }
+      /^foreground / { fg = $2 }
+      /^#/ && $1 != "#000000" { if ($1 in saved) s += $2; else if ($2 >= fg / 100) o = o $1 "/" $2 "," }
+      END { printf "%s %d\n", (o == "" ? "-" : o), 100 * s / fg }' "$WORK/$v.stats")
+    [[ $others == - ]] || fail "$v.png shows colours that are no saved segment's: $others"
+    [[ $covered -ge 90 ]] || fail "$v.png: the saved colours cover only $covered % of the part"
+  done
+fi
+# without the JSON: the same segments and colours, types fitted here; the legend in the text view
+if view 0 saved_nojson "$WORK/saved.pcd" --screenshot saved_nojson.png --size 1024x800; then
+  [[ $(printed saved_nojson segments) -eq $SAVED &&
+     $(printed saved_nojson "segment colours") == "$SAVED_COLOURS" ]] ||
+    fail "without the JSON: $(printed saved_nojson segments) segments, colours $(printed saved_nojson "segment colours")"
+  grep -q "types fitted here" "$WORK/saved_nojson.out" || fail "without the JSON the types are not fitted"
+  stats saved_nojson
+  [[ $(shown_colours "$SAVED_COLOURS" saved_nojson | wc -l) -eq $SAVED ]] ||
+    fail "the saved legend shows $(shown_colours "$SAVED_COLOURS" saved_nojson | wc -l) of $SAVED colours"
+fi
+# 'm' leaves the saved segmentation for a live cut of the tree recomputed on saved.pcd: the
+# segments of hps_segment on saved.pcd with that cut
+"$SEG" "$WORK/saved.pcd" -o "$WORK/resaved.pcd" --json "$WORK/resaved.json" --quiet \
+  --cut stop_at_first_violation
+if view 0 saved_m "$WORK/saved.pcd" --screenshot saved_m.png --size 640x512 --keys m; then
+  [[ $(printed saved_m segmentation) == live &&
+     $(printed saved_m segments) -eq $(count_json "$WORK/resaved.json") ]] ||
+    fail "after 'm' on the saved result: $(printed saved_m segmentation), $(printed saved_m segments) segments (hps_segment: $(count_json "$WORK/resaved.json"))"
+  grep -q "^Leaving the saved segmentation" "$WORK/saved_m.out" || fail "'m' does not say it leaves the saved segmentation"
+fi
+# a selection walks the recomputed tree, starting inside the saved segment
+if view 0 saved_select "$WORK/saved.pcd" --screenshot saved_select.png --size 640x512 --select 100 --level 1; then
+  [[ $(printed saved_select "selected points") -gt 0 && $(printed saved_select segmentation) == saved ]] ||
+    fail "no selection on the saved result: $(printed saved_select "selected points") points"
+fi
+# the generator's ground truth (label, no rgb) is not a saved result: segmented as before
+[[ $(printed front segmentation) == live ]] || fail "plate.pcd (ground truth labels) is shown as $(printed front segmentation)"
+# bad saved results, for the failures below
+"$SEG" "$WORK/plate.pcd" -o "$WORK/other.pcd" --json "$WORK/other.json" --quiet --segments 6
+python3 - "$WORK" <<'PY'
+import json, sys
+work = sys.argv[1]
+d = json.load(open(work + "/saved.json"))
+d["segments"][1]["n_points"] += 1
+json.dump(d, open(work + "/count.json", "w"))
+d = json.load(open(work + "/saved.json"))
+d["input"]["points"] = 7999
+json.dump(d, open(work + "/points.json", "w"))
+open(work + "/corrupt.json", "w").write(open(work + "/saved.json").read()[:200])
+lines = open(work + "/saved.pcd").read().split("\n")
+header = lines.index("DATA ascii") + 1
+lines[header] = "nan nan nan 0 " + lines[header].split()[4] # a labelled point without coordinates
+open(work + "/nanlabel.pcd", "w").write("\n".join(lines))
+lines = open(work + "/saved.pcd").read().split("\n")
+lines[[i for i, l in enumerate(lines) if l.startswith("TYPE")][0]] = "TYPE F F F U F"
+open(work + "/floatlabel.pcd", "w").write("\n".join(lines))
+PY
+awk '!/^[A-Z#]/ { print $1, $2, $3 }' "$WORK/saved.pcd" >"$WORK/plain.xyz"
+
 # --- failures ------------------------------------------------------------------------------
 # bad NAME STATUS PROBLEM ARGS...: exit STATUS, one stderr line containing PROBLEM
 bad() {
@@ -201,6 +297,16 @@ bad jpeg 1 "name it .png" "$WORK/plate.pcd" --screenshot x.jpg
 bad key 1 "'zz' is not a key" "$WORK/plate.pcd" --screenshot x.png --size 320x256 --keys v,zz
 bad select 1 "has 8000 points" "$WORK/plate.pcd" --screenshot x.png --select 8000
 bad level 1 "--level needs --select" "$WORK/plate.pcd" --screenshot x.png --level 2
+bad saved_other 2 "other.json: has 6 segments, the labels of $WORK/saved.pcd 5" \
+  "$WORK/saved.pcd" --segments "$WORK/other.json" --screenshot x.png
+bad saved_count 2 "count.json: segment 1 has" "$WORK/saved.pcd" --segments "$WORK/count.json" --screenshot x.png
+bad saved_points 2 "points.json: describes a cloud of 7999 points" "$WORK/saved.pcd" \
+  --segments "$WORK/points.json" --screenshot x.png
+bad saved_corrupt 2 "corrupt.json: not valid JSON" "$WORK/saved.pcd" --segments "$WORK/corrupt.json" --screenshot x.png
+bad saved_missing 2 "nothing.json: no such file" "$WORK/saved.pcd" --segments "$WORK/nothing.json" --screenshot x.png
+bad saved_nolabel 2 "has no label field" "$WORK/plain.xyz" --segments "$WORK/saved.json" --screenshot x.png
+bad saved_nan 2 "point 0 has the label" "$WORK/nanlabel.pcd" --screenshot x.png
+bad saved_float 2 "the label field is not one unsigned integer" "$WORK/floatlabel.pcd" --screenshot x.png
 # no X display: a clear message, no abort from VTK
 status=0
 (cd "$WORK" && env -u DISPLAY "$VIEWER" "$WORK/plate.pcd" --screenshot nodisplay.png) \
