@@ -90,8 +90,8 @@ printHelp(const char* program)
   print_info("Syntax is: %s INPUT [options]\n", program);
   print_info(
       "  INPUT is a .pcd, .ply or .xyz/.txt cloud (as for hps_segment), or hps_segment's\n"
-      "  labelled PCD (a label field): its saved segments are shown, over a recomputed\n"
-      "  tree. Options:\n");
+      "  labelled PCD (label and rgb fields): its saved segments are shown, over a\n"
+      "  recomputed tree. Options:\n");
   const auto option = [](const char* name, const char* what, const std::string& fallback) {
     print_info("    %-22s  %s", name, what);
     if (!fallback.empty()) {
