@@ -64,9 +64,12 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
       if (fit.ok())
         primitive[l] = fit.primitive;
     }
+    std::vector<std::optional<PrimitiveEvaluator>> at(label_count);
+    for (std::size_t l = 0; l < label_count; ++l)
+      if (primitive[l])
+        at[l].emplace(*primitive[l]);
     auto distanceTo = [&](std::uint32_t l, const Eigen::Vector3d& x) {
-      return primitive[l] ? distance(*primitive[l], x)
-                          : std::numeric_limits<double>::infinity();
+      return at[l] ? at[l]->distance(x) : std::numeric_limits<double>::infinity();
     };
 
     // 2. Boundary points jump to the nearest adjacent primitive, sweep after sweep. A point's

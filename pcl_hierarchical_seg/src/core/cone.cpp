@@ -32,8 +32,13 @@ meridianOf(const Cone& c, const Eigen::Vector3d& p)
 double
 Cone::signedDistance(const Eigen::Vector3d& p) const
 {
+  return signedDistance(p, std::sin(half_angle), std::cos(half_angle));
+}
+
+double
+Cone::signedDistance(const Eigen::Vector3d& p, double sn, double cs) const
+{
   const Meridian m = meridianOf(*this, p);
-  const double sn = std::sin(half_angle), cs = std::cos(half_angle);
   // Position of the foot point along the ruling (apex at 0); behind the apex the apex itself
   // is the nearest point of the nappe, and such points are outside.
   const double along = m.rho * sn + m.h * cs;
@@ -62,8 +67,14 @@ Cone::project(const Eigen::Vector3d& p) const
 Eigen::Vector3d
 Cone::normalAt(const Eigen::Vector3d& p) const
 {
+  return normalAt(p, std::sin(half_angle), std::cos(half_angle));
+}
+
+Eigen::Vector3d
+Cone::normalAt(const Eigen::Vector3d& p, double sn, double cs) const
+{
   const Meridian m = meridianOf(*this, p);
-  return std::cos(half_angle) * m.radial - std::sin(half_angle) * axis_dir;
+  return cs * m.radial - sn * axis_dir;
 }
 
 FitStatus

@@ -161,9 +161,10 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
     return full;
 
   auto cost = [&](const Primitive& p) {
+    const PrimitiveEvaluator at(p);
     double c = 0;
     for (std::size_t i : rows) {
-      const double d = distance(p, points.position(i));
+      const double d = at.distance(points.position(i));
       c += points.weight(i) * d * d;
     }
     return c;
@@ -175,18 +176,20 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
   std::vector<double> r(rows.size());
   Eigen::MatrixXd jac(rows.size(), dof);
   for (int iter = 0; iter < options.max_iterations; ++iter) {
+    const PrimitiveEvaluator at_current(current);
     for (std::size_t k = 0; k < rows.size(); ++k)
-      r[k] =
-          std::sqrt(points.weight(rows[k])) * signedDistance(current, points.position(rows[k]));
+      r[k] = std::sqrt(points.weight(rows[k])) *
+             at_current.signedDistance(points.position(rows[k]));
     // Forward differences: the steps are tiny against the extent (lengths) or a radian.
     for (int j = 0; j < dof; ++j) {
       const double h = isAngle(type, j) ? 1e-7 : 1e-7 * extent;
       Vector7d delta = Vector7d::Zero();
       delta(j) = h;
       const Primitive moved = applyUpdate(current, delta);
+      const PrimitiveEvaluator at_moved(moved);
       for (std::size_t k = 0; k < rows.size(); ++k)
         jac(k, j) = (std::sqrt(points.weight(rows[k])) *
-                         signedDistance(moved, points.position(rows[k])) -
+                         at_moved.signedDistance(points.position(rows[k])) -
                      r[k]) /
                     h;
     }

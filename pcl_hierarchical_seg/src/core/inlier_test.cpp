@@ -23,12 +23,13 @@ explains(const Primitive& primitive, const PointSubset& all, const InlierTestOpt
   double far = 0, bent = 0;
   const bool normals = all.hasNormals();
   bool ok = true;
+  const PrimitiveEvaluator at(primitive);
   for (std::size_t i = 0; i < all.size && ok; ++i) {
     const Eigen::Vector3d& p = all.position(i);
     const double w = all.weight(i);
-    if (distance(primitive, p) > tol)
+    if (at.distance(p) > tol)
       far += w;
-    if (normals && std::abs(normalAt(primitive, p).dot(all.normal(i))) < cos_tol)
+    if (normals && std::abs(at.normalAt(p).dot(all.normal(i))) < cos_tol)
       bent += w;
     ok = far <= max_far && bent <= max_bent;
   }

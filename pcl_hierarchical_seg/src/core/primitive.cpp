@@ -19,6 +19,18 @@ sumOfWeightedSquares(const Shape& shape, const PointSubset& points)
   }
   return sum;
 }
+template <>
+double
+sumOfWeightedSquares(const Cone& shape, const PointSubset& points)
+{
+  const double sn = std::sin(shape.half_angle), cs = std::cos(shape.half_angle);
+  double sum = 0;
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const double d = std::abs(shape.signedDistance(points.position(i), sn, cs));
+    sum += points.weight(i) * d * d;
+  }
+  return sum;
+}
 /// Runs one type's fit and stores the shape only when it succeeded.
 template <typename Shape>
 FitStatus
@@ -117,16 +129,13 @@ weightedNormalResidual(const Primitive& primitive, const PointSubset& points)
 {
   if (!points.hasNormals())
     return 0;
-  return std::visit(
-      [&](const auto& shape) {
-        double sum = 0;
-        for (std::size_t i = 0; i < points.size; ++i) {
-          const double c = shape.normalAt(points.position(i)).dot(points.normal(i));
-          sum += points.weight(i) * std::max(0.0, 1.0 - c * c);
-        }
-        return sum;
-      },
-      primitive);
+  const PrimitiveEvaluator at(primitive);
+  double sum = 0;
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const double c = at.normalAt(points.position(i)).dot(points.normal(i));
+    sum += points.weight(i) * std::max(0.0, 1.0 - c * c);
+  }
+  return sum;
 }
 
 double

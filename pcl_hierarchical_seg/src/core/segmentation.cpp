@@ -70,8 +70,9 @@ fitSegment(const PointSubset& points, const SegmentFitOptions& options)
   std::vector<PointIndex> kept;
   for (int round = 0; round < options.trim_rounds && fit.ok(); ++round) {
     d.resize(points.size);
+    const PrimitiveEvaluator at(fit.primitive);
     for (std::size_t i = 0; i < points.size; ++i)
-      d[i] = distance(fit.primitive, points.position(i));
+      d[i] = at.distance(points.position(i));
     std::vector<double> sorted = d;
     std::nth_element(sorted.begin(),
                      sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),

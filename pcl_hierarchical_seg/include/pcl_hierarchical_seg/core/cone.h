@@ -30,6 +30,12 @@ struct Cone
   /// Unit normal at the projection of p, pointing away from the axis.
   Eigen::Vector3d
   normalAt(const Eigen::Vector3d& p) const;
+  /// The same two with sin(half_angle) and cos(half_angle) given, for loops over many
+  /// points (the same values: the sine and cosine are all that is computed differently).
+  double
+  signedDistance(const Eigen::Vector3d& p, double sin_half, double cos_half) const;
+  Eigen::Vector3d
+  normalAt(const Eigen::Vector3d& p, double sin_half, double cos_half) const;
 };
 
 /// Cone fit from normals (paper section 4.3): the axis is the normal of the plane that best

@@ -9,6 +9,7 @@
 #include <pcl_hierarchical_seg/core/sphere.h>
 #include <pcl_hierarchical_seg/core/torus.h>
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -72,6 +73,43 @@ project(const Primitive& primitive, const Eigen::Vector3d& p);
 /// The primitive's unit normal at the projection of p (outward for closed shapes).
 Eigen::Vector3d
 normalAt(const Primitive& primitive, const Eigen::Vector3d& p);
+
+/// One primitive evaluated at many points, with the same values as signedDistance(),
+/// distance() and normalAt(): a cone's sine and cosine of its half-angle are computed once,
+/// not at every point. Holds a reference: the primitive must outlive it.
+class PrimitiveEvaluator
+{
+public:
+  explicit PrimitiveEvaluator(const Primitive& primitive) :
+    primitive_(primitive), cone_(std::get_if<Cone>(&primitive))
+  {
+    if (cone_) {
+      sin_ = std::sin(cone_->half_angle);
+      cos_ = std::cos(cone_->half_angle);
+    }
+  }
+  double
+  signedDistance(const Eigen::Vector3d& p) const
+  {
+    return cone_ ? cone_->signedDistance(p, sin_, cos_) : hps::signedDistance(primitive_, p);
+  }
+  double
+  distance(const Eigen::Vector3d& p) const
+  {
+    return cone_ ? std::abs(cone_->signedDistance(p, sin_, cos_))
+                 : hps::distance(primitive_, p);
+  }
+  Eigen::Vector3d
+  normalAt(const Eigen::Vector3d& p) const
+  {
+    return cone_ ? cone_->normalAt(p, sin_, cos_) : hps::normalAt(primitive_, p);
+  }
+
+private:
+  const Primitive& primitive_;
+  const Cone* cone_;
+  double sin_ = 0, cos_ = 1;
+};
 
 /// sum_i w_i d(p_i, primitive)^2: the weighted sum of squared geometric residuals.
 double
