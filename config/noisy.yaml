@@ -34,7 +34,7 @@ max_normal_angle: 25           # inlier test: normal angle limit (degrees)
 normal_fraction: 0.9           # inlier test: fraction of normals within the angle limit
 noise_level: 0                 # noise level, fraction of the diagonal (0: measured on the cloud)
 merge_neighbours: true         # join adjacent segments one primitive explains
-refine_first_max_noise: 0.0002 # run Algorithm 2 before the joins too below this noise level (0: never, 1: always)
+refine_first_max_noise: 0      # run Algorithm 2 before the joins too below this noise level (0: never, 1: always)
 segment_cost: 20               # description-length price of a segment in nats (0: off)
 min_segment_points: 20         # smaller segments dissolve into their neighbours (0: keep all)
 

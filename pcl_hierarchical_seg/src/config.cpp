@@ -585,17 +585,7 @@ parseConfig(const std::string& yaml, const std::string& source,
 SegmentationParameters
 readConfigFile(const std::string& path, const SegmentationParameters& base)
 {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw FileError(path, "no such file");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw FileError(path, "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw FileError(path, "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseConfig(text.str(), path, base);
+  return parseConfig(readTextFileOrThrow(path), path, base);
 }
 
 std::string

@@ -313,17 +313,7 @@ parseNodeConfig(const std::string& yaml, const std::string& source)
 NodeConfig
 readNodeConfigFile(const std::string& path)
 {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw FileError(path, "no such file");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw FileError(path, "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw FileError(path, "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseNodeConfig(text.str(), path);
+  return parseNodeConfig(readTextFileOrThrow(path), path);
 }
 
 void

@@ -297,16 +297,7 @@ primitiveFromCoefficients(const Reader& r, PrimitiveType type, const Json& list,
 std::string
 readText(const std::string& path)
 {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw FileError(path,
-                    std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw FileError(path, "cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return readTextFileOrThrow(path);
 }
 
 // ---- the tree ----------------------------------------------------------------------------

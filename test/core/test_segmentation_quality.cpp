@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <ostream>
 #include <string>
 
 namespace {
@@ -68,13 +69,13 @@ const QualityCase kCases[] = {
   { "v_block", Condition::Clean, kCleanIou, kCleanType },
   { "hex_nut", Condition::Clean, kCleanIou, kCleanType },
   { "stepped_shaft", Condition::Clean, kCleanIou, kCleanType },
-  { "flange", Condition::Clean, belowIssueFloor(0.896), kCleanType },
+  { "flange", Condition::Clean, kCleanIou, kCleanType },
   { "knob", Condition::Clean, kCleanIou, kCleanType },
-  { "capsule_pin", Condition::Clean, belowIssueFloor(0.805), kCleanType },
+  { "capsule_pin", Condition::Clean, belowIssueFloor(0.831), kCleanType },
   { "nozzle", Condition::Clean, kCleanIou, kCleanType },
   { "ball_stud", Condition::Clean, kCleanIou, kCleanType },
   { "cup_socket", Condition::Clean, kCleanIou, kCleanType },
-  { "rounded_box", Condition::Clean, kCleanIou, kCleanType },
+  { "rounded_box", Condition::Clean, belowIssueFloor(0.887), kCleanType },
   { "pipe_elbow", Condition::Clean, kCleanIou, kCleanType },
   { "torus_ring", Condition::Clean, kCleanIou, kCleanType },
   { "single_plane", Condition::Clean, kCleanIou, kCleanType },
@@ -84,20 +85,20 @@ const QualityCase kCases[] = {
   { "single_torus", Condition::Clean, kCleanIou, kCleanType },
   // Noise of 0.2 % of the diagonal.
   { "box", Condition::Noisy, kNoisyIou, kNoisyType },
-  { "plate_holes", Condition::Noisy, belowIssueFloor(0.806), kNoisyType },
-  { "countersunk_plate", Condition::Noisy, belowIssueFloor(0.551), kNoisyType },
-  { "l_bracket", Condition::Noisy, belowIssueFloor(0.837), kNoisyType },
-  { "v_block", Condition::Noisy, belowIssueFloor(0.586), kNoisyType },
-  { "hex_nut", Condition::Noisy, belowIssueFloor(0.849), kNoisyType },
-  { "stepped_shaft", Condition::Noisy, belowIssueFloor(0.628), kNoisyType },
-  { "flange", Condition::Noisy, belowIssueFloor(0.812), kNoisyType },
+  { "plate_holes", Condition::Noisy, belowIssueFloor(0.768), kNoisyType },
+  { "countersunk_plate", Condition::Noisy, belowIssueFloor(0.544), kNoisyType },
+  { "l_bracket", Condition::Noisy, belowIssueFloor(0.807), kNoisyType },
+  { "v_block", Condition::Noisy, belowIssueFloor(0.577), kNoisyType },
+  { "hex_nut", Condition::Noisy, kNoisyIou, kNoisyType },
+  { "stepped_shaft", Condition::Noisy, belowIssueFloor(0.647), kNoisyType },
+  { "flange", Condition::Noisy, belowIssueFloor(0.817), kNoisyType },
   { "knob", Condition::Noisy, kNoisyIou, kNoisyType },
-  { "capsule_pin", Condition::Noisy, belowIssueFloor(0.604), kNoisyType },
+  { "capsule_pin", Condition::Noisy, belowIssueFloor(0.566), kNoisyType },
   { "nozzle", Condition::Noisy, belowIssueFloor(0.740), kNoisyType },
   { "ball_stud", Condition::Noisy, kNoisyIou, kNoisyType },
-  { "cup_socket", Condition::Noisy, belowIssueFloor(0.778), kNoisyType },
-  { "rounded_box", Condition::Noisy, belowIssueFloor(0.501), kNoisyType },
-  { "pipe_elbow", Condition::Noisy, belowIssueFloor(0.469), belowIssueFloor(0.610) },
+  { "cup_socket", Condition::Noisy, belowIssueFloor(0.777), kNoisyType },
+  { "rounded_box", Condition::Noisy, belowIssueFloor(0.491), kNoisyType },
+  { "pipe_elbow", Condition::Noisy, belowIssueFloor(0.478), belowIssueFloor(0.581) },
   { "torus_ring", Condition::Noisy, kNoisyIou, kNoisyType },
   { "single_plane", Condition::Noisy, kNoisyIou, kNoisyType },
   { "single_sphere", Condition::Noisy, kNoisyIou, kNoisyType },
@@ -107,20 +108,28 @@ const QualityCase kCases[] = {
   // Density varying tenfold across the part (GeneratorOptions::uneven_density = 1).
   { "box", Condition::Uneven, kCleanIou, kCleanType },
   { "plate_holes", Condition::Uneven, kCleanIou, kCleanType },
-  { "countersunk_plate", Condition::Uneven, belowIssueFloor(0.880), kCleanType },
+  { "countersunk_plate", Condition::Uneven, belowIssueFloor(0.865), kCleanType },
   { "l_bracket", Condition::Uneven, kCleanIou, kCleanType },
   { "v_block", Condition::Uneven, kCleanIou, kCleanType },
   { "hex_nut", Condition::Uneven, kCleanIou, kCleanType },
-  { "stepped_shaft", Condition::Uneven, kCleanIou, kCleanType },
-  { "flange", Condition::Uneven, belowIssueFloor(0.894), kCleanType },
+  { "stepped_shaft", Condition::Uneven, belowIssueFloor(0.870), kCleanType },
+  { "flange", Condition::Uneven, kCleanIou, kCleanType },
   { "knob", Condition::Uneven, kCleanIou, kCleanType },
-  { "capsule_pin", Condition::Uneven, belowIssueFloor(0.870), kCleanType },
+  { "capsule_pin", Condition::Uneven, belowIssueFloor(0.705), kCleanType },
   { "nozzle", Condition::Uneven, kCleanIou, kCleanType },
   { "ball_stud", Condition::Uneven, kCleanIou, kCleanType },
-  { "cup_socket", Condition::Uneven, kCleanIou, kCleanType },
-  { "rounded_box", Condition::Uneven, kCleanIou, kCleanType },
+  { "cup_socket", Condition::Uneven, belowIssueFloor(0.876), kCleanType },
+  { "rounded_box", Condition::Uneven, belowIssueFloor(0.885), kCleanType },
   { "pipe_elbow", Condition::Uneven, kCleanIou, kCleanType },
 };
+
+// How gtest (and so ctest's test list) shows a case: its name, not its bytes.
+void
+PrintTo(const QualityCase& c, std::ostream* os)
+{
+  *os << c.model << ' ' << conditionName(c.condition) << ", floors " << c.min_iou << " / "
+      << c.min_type_accuracy;
+}
 
 std::string
 caseName(const testing::TestParamInfo<QualityCase>& info)

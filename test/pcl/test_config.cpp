@@ -47,6 +47,7 @@ unusualParameters()
   p.normal_fraction = 0.75;
   p.noise_level = 1e-3;
   p.merge_neighbours = !p.merge_neighbours;
+  p.refine_first_max_noise = 3e-5;
   p.segment_cost = 3;
   p.min_segment_points = 5;
   p.refine = !p.refine;

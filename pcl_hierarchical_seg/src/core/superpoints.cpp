@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/core/cluster_statistics.h>
 #include <pcl_hierarchical_seg/core/superpoints.h>
 
 #include <algorithm>
@@ -19,16 +20,28 @@ growSuperpoints(const std::vector<Eigen::Vector3d>& positions,
                                 "have one entry per point");
   constexpr std::uint32_t kFree = 0xFFFFFFFFu;
   std::vector<std::uint32_t> label(n, kFree);
+  // Seeds flattest first; flatness equal to round-off (1e-9 of the diagonal) counts as a tie,
+  // and ties, like the order in which a point's neighbours are tried, go by the points'
+  // places (cluster_statistics.h), not their indices: shuffled, moved or scaled input grows
+  // the same superpoints.
+  const std::vector<std::uint64_t> place = placeKeys(positions);
+  std::vector<std::int64_t> level(n);
+  for (std::size_t i = 0; i < n; ++i)
+    level[i] = std::llround(std::min(flatness[i], 1e9) * 1e9);
   std::vector<PointIndex> seeds(n);
   std::iota(seeds.begin(), seeds.end(), 0);
-  std::stable_sort(seeds.begin(), seeds.end(),
-                   [&](PointIndex a, PointIndex b) { return flatness[a] < flatness[b]; });
+  std::sort(seeds.begin(), seeds.end(), [&](PointIndex a, PointIndex b) {
+    if (level[a] != level[b])
+      return level[a] < level[b];
+    return place[a] != place[b] ? place[a] < place[b] : a < b;
+  });
   const double step_cos = std::cos(options.max_normal_step);
   const double seed_cos =
       std::cos(std::min(2 * options.max_normal_step, 3.14159265358979323846 / 2));
   const double r2 = options.max_radius * options.max_radius;
   std::uint32_t next = 0;
   std::deque<PointIndex> frontier;
+  std::vector<PointIndex> around;
   for (PointIndex seed : seeds) {
     if (label[seed] != kFree)
       continue;
@@ -39,8 +52,12 @@ growSuperpoints(const std::vector<Eigen::Vector3d>& positions,
     while (!frontier.empty() && size < options.max_size) {
       const PointIndex p = frontier.front();
       frontier.pop_front();
-      for (const PointIndex* q = graph.begin(p); q != graph.end(p) && size < options.max_size;
-           ++q) {
+      around.assign(graph.begin(p), graph.end(p));
+      std::sort(around.begin(), around.end(), [&](PointIndex a, PointIndex b) {
+        return place[a] != place[b] ? place[a] < place[b] : a < b;
+      });
+      for (const PointIndex* q = around.data();
+           q != around.data() + around.size() && size < options.max_size; ++q) {
         if (label[*q] != kFree)
           continue;
         const Eigen::Vector3d& x = positions[*q];

@@ -84,11 +84,10 @@ struct SegmentationParameters
   bool merge_neighbours = true;
   /// Run Algorithm 2 before the joins as well as after them when the noise level (measured,
   /// or noise_level) is below this fraction of the diagonal (0: never, 1: always). On clean
-  /// data it straightens the boundaries the early merges left, so that two pieces of one
-  /// narrow face pass the union's inlier test; under noise the moved points fragment the
-  /// segments instead (docs/SEGMENTATION.md has the measurements: better at 1e-4, worse at
-  /// 3e-4 of the diagonal; the default lies between).
-  double refine_first_max_noise = 2e-4;
+  /// data it lets two pieces of one narrow face pass the union's inlier test, but it makes
+  /// the result depend on round-off (a part scaled by 1000 segments differently), and under
+  /// noise it fragments the segments: off by default (docs/SEGMENTATION.md, DECISIONS D30).
+  double refine_first_max_noise = 0;
   /// Compare one primitive with two by description length (description_length.h), with
   /// this price per segment in nats; 0 or less: off.
   double segment_cost = 20.0;

@@ -5,7 +5,10 @@
 
 #include <pcl_hierarchical_seg/generator/atomic_file.h>
 
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -54,6 +57,24 @@ writeFileAtomicallyOrThrow(const std::string& path,
       why = why.substr(prefix.size());
     throw FileError(path, "cannot write the file: " + why);
   }
+}
+
+/// A regular file's whole content; FileError when it is missing, not a regular file or
+/// unreadable.
+inline std::string
+readTextFileOrThrow(const std::string& path)
+{
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw FileError(path, "no such file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw FileError(path, "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw FileError(path, "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 /// writeFileAtomicallyOrThrow for a text.
