@@ -16,7 +16,6 @@ PACKAGES=(
   libyaml-cpp-dev                  # parameter files in config/
   nlohmann-json3-dev               # ground-truth and result JSON
   libgtest-dev                     # the test suite (GTest::gtest)
-  libbenchmark-dev                 # bench/
   python3                          # the command-line tests check files with small Python snippets
   pcl-tools                        # pcl_viewer, to look at the outputs
   xvfb xauth libgl1-mesa-dri       # offscreen rendering (xvfb-run) of the viewer's screenshots
