@@ -1,5 +1,6 @@
 #include <pcl_hierarchical_seg/core/boundary_refinement.h>
 #include <pcl_hierarchical_seg/core/cluster_statistics.h>
+#include <pcl_hierarchical_seg/core/segment_merging.h>
 
 #include <algorithm>
 #include <limits>
@@ -22,7 +23,7 @@ isMovable(const std::vector<bool>* movable, std::uint32_t label)
 BoundaryRefinementResult
 refineBoundaries(const PointData& data, const NeighbourGraph& graph,
                  std::vector<std::uint32_t>& labels, const BoundaryRefinementOptions& options,
-                 const std::vector<bool>* movable, const std::vector<bool>* dissolve)
+                 const std::vector<bool>* movable)
 {
   BoundaryRefinementResult result;
   const std::size_t n = labels.size();
@@ -46,85 +47,102 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
   std::vector<std::optional<Primitive>> primitive(label_count);
   std::vector<std::vector<PointIndex>> members(label_count);
   std::vector<std::uint8_t> pending(n); // to be looked at in the coming sweeps
-  for (int round = 0; round < options.max_rounds; ++round) {
-    ++result.rounds;
-    // 1. The best-fitting primitive of every cluster that may take part.
-    for (auto& m : members)
-      m.clear();
-    for (const PointIndex p : sweep_order) // in place order: the fits' sums do not depend on
-      if (isMovable(movable, labels[p]))   // the input's order
-        members[labels[p]].push_back(p);
+  // `count` rounds at most, the clusters marked in `dissolve` without a primitive.
+  const auto runRounds = [&](int count, const std::vector<bool>* dissolve) {
+    for (int round = 0; round < count; ++round) {
+      ++result.rounds;
+      // 1. The best-fitting primitive of every cluster that may take part.
+      for (auto& m : members)
+        m.clear();
+      for (const PointIndex p : sweep_order) // in place order: the fits' sums do not depend on
+        if (isMovable(movable, labels[p]))   // the input's order
+          members[labels[p]].push_back(p);
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
-    for (std::size_t l = 0; l < label_count; ++l) {
-      primitive[l].reset();
-      if (members[l].empty() || (dissolve && l < dissolve->size() && (*dissolve)[l]))
-        continue;
-      const PrimitiveFit fit =
-          fitSegment(PointSubset::of(data, members[l].data(), members[l].size()), options.fit);
-      if (fit.ok())
-        primitive[l] = fit.primitive;
-    }
-    std::vector<std::optional<PrimitiveEvaluator>> at(label_count);
-    for (std::size_t l = 0; l < label_count; ++l)
-      if (primitive[l])
-        at[l].emplace(*primitive[l]);
-    auto distanceTo = [&](std::uint32_t l, const Eigen::Vector3d& x) {
-      return at[l] ? at[l]->distance(x) : std::numeric_limits<double>::infinity();
-    };
+      for (std::size_t l = 0; l < label_count; ++l) {
+        primitive[l].reset();
+        if (members[l].empty() || (dissolve && l < dissolve->size() && (*dissolve)[l]))
+          continue;
+        const PrimitiveFit fit = fitSegment(
+            PointSubset::of(data, members[l].data(), members[l].size()), options.fit);
+        if (fit.ok())
+          primitive[l] = fit.primitive;
+      }
+      std::vector<std::optional<PrimitiveEvaluator>> at(label_count);
+      for (std::size_t l = 0; l < label_count; ++l)
+        if (primitive[l])
+          at[l].emplace(*primitive[l]);
+      auto distanceTo = [&](std::uint32_t l, const Eigen::Vector3d& x) {
+        return at[l] ? at[l]->distance(x) : std::numeric_limits<double>::infinity();
+      };
 
-    // 2. Boundary points jump to the nearest adjacent primitive, sweep after sweep. A point's
-    // choice depends only on its own and its neighbours' labels (the primitives are fixed
-    // within a round), and a point that has just moved would not move again among the same
-    // labels, so a point is looked at again only once a neighbour has moved (U is symmetric:
-    // the points that see p are p's neighbours). Interior points (no neighbour in another
-    // movable cluster) cannot move and cost no distance. Same moves, same order as visiting
-    // every point in every sweep.
-    std::fill(pending.begin(), pending.end(), std::uint8_t{ 1 });
-    std::size_t moved_this_round = 0;
-    for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
-      std::size_t moved = 0;
-      for (const PointIndex p : sweep_order) {
-        if (!pending[p])
-          continue;
-        pending[p] = 0;
-        const std::uint32_t own = labels[p];
-        if (!isMovable(movable, own))
-          continue;
-        bool boundary = false;
-        for (const PointIndex* q = graph.begin(p); q != graph.end(p) && !boundary; ++q)
-          boundary = labels[*q] != own && isMovable(movable, labels[*q]);
-        if (!boundary)
-          continue;
-        const Eigen::Vector3d& x = data.positions[p];
-        std::uint32_t best = own;
-        double best_d = distanceTo(own, x);
-        for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q) {
-          const std::uint32_t other = labels[*q];
-          if (other == own || other == best || !isMovable(movable, other))
+      // 2. Boundary points jump to the nearest adjacent primitive, sweep after sweep. A point's
+      // choice depends only on its own and its neighbours' labels (the primitives are fixed
+      // within a round), and a point that has just moved would not move again among the same
+      // labels, so a point is looked at again only once a neighbour has moved (U is symmetric:
+      // the points that see p are p's neighbours). Interior points (no neighbour in another
+      // movable cluster) cannot move and cost no distance. Same moves, same order as visiting
+      // every point in every sweep.
+      std::fill(pending.begin(), pending.end(), std::uint8_t{ 1 });
+      std::size_t moved_this_round = 0;
+      for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
+        std::size_t moved = 0;
+        for (const PointIndex p : sweep_order) {
+          if (!pending[p])
             continue;
-          const double d = distanceTo(other, x);
-          if (d < best_d) { // strictly closer: ties keep the point where it is
-            best_d = d;
-            best = other;
+          pending[p] = 0;
+          const std::uint32_t own = labels[p];
+          if (!isMovable(movable, own))
+            continue;
+          bool boundary = false;
+          for (const PointIndex* q = graph.begin(p); q != graph.end(p) && !boundary; ++q)
+            boundary = labels[*q] != own && isMovable(movable, labels[*q]);
+          if (!boundary)
+            continue;
+          const Eigen::Vector3d& x = data.positions[p];
+          std::uint32_t best = own;
+          double best_d = distanceTo(own, x);
+          for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q) {
+            const std::uint32_t other = labels[*q];
+            if (other == own || other == best || !isMovable(movable, other))
+              continue;
+            const double d = distanceTo(other, x);
+            if (d < best_d) { // strictly closer: ties keep the point where it is
+              best_d = d;
+              best = other;
+            }
+          }
+          if (best != own) {
+            labels[p] = best;
+            ++moved;
+            for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
+              pending[*q] = 1;
           }
         }
-        if (best != own) {
-          labels[p] = best;
-          ++moved;
-          for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
-            pending[*q] = 1;
-        }
+        moved_this_round += moved;
+        if (moved == 0)
+          break;
       }
-      moved_this_round += moved;
-      if (moved == 0)
+      result.moved += moved_this_round;
+      result.converged = moved_this_round == 0;
+      if (result.converged)
         break;
     }
-    result.moved += moved_this_round;
-    if (moved_this_round == 0) {
-      result.converged = true;
-      break;
-    }
-  }
+  };
+
+  // Fragments (clusters under min_segment_points) are those of the input during the rounds;
+  // a cluster the rounds shrink under the size dissolves in a few further rounds (each can
+  // only leave smaller remnants of fewer clusters).
+  const auto fragments = [&](std::vector<bool>& small) {
+    if (options.min_segment_points > 0)
+      small = smallSegments(labels, options.min_segment_points);
+    return std::find(small.begin(), small.end(), true) != small.end();
+  };
+  std::vector<bool> small;
+  const bool any = fragments(small);
+  if (options.max_rounds > 0 || any)
+    runRounds(std::max(options.max_rounds, 1), any ? &small : nullptr);
+  for (int extra = 0; extra < 3 && fragments(small); ++extra)
+    runRounds(1, &small);
   return result;
 }
 

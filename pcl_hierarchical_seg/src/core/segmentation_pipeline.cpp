@@ -218,30 +218,14 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   std::vector<std::uint32_t> labels = labelsOfCut(tree, cut);
   const std::vector<std::uint32_t> cut_labels = labels;
   BoundaryRefinementOptions ro;
-  ro.max_rounds = params.refine ? std::max(params.refinement_rounds, 1) : 1;
+  ro.max_rounds = params.refine ? params.refinement_rounds : 0;
   ro.fit = fit;
   ro.fit.geometric_refinement = false; // the rounds only need distances; polish once, below
   ro.threads = params.threads;
   // Algorithm 2, with fragments (segments too small to be a feature) dissolved into their
   // neighbours.
-  // A segment the rounds shrink below the size is dissolved by a further round (a few at
-  // most: each can only leave smaller remnants of fewer segments).
-  const auto refine = [&]() {
-    BoundaryRefinementOptions rounds = ro;
-    bool refined = !(params.refine && params.refinement_rounds > 0);
-    for (int pass = 0; pass < 4; ++pass) {
-      std::vector<bool> fragments;
-      if (params.min_segment_points > 0)
-        fragments = smallSegments(labels, params.min_segment_points);
-      const bool any = std::find(fragments.begin(), fragments.end(), true) != fragments.end();
-      if (refined && !any)
-        break;
-      refineBoundaries(geometry.data, geometry.graph, labels, rounds, nullptr,
-                       any ? &fragments : nullptr);
-      refined = true;
-      rounds.max_rounds = 1;
-    }
-  };
+  ro.min_segment_points = params.min_segment_points;
+  const auto refine = [&]() { refineBoundaries(geometry.data, geometry.graph, labels, ro); };
   const bool joins = params.cut == CutMethod::InlierTest && params.merge_neighbours;
   if (joins && test.noise_level < params.refine_first_max_noise) {
     // Straighten the boundaries first: a segment's neighbour's points on its border (the

@@ -19,7 +19,8 @@ namespace hps {
 
 struct BoundaryRefinementOptions
 {
-  /// n_max of Algorithm 2 (the paper never needed more than four).
+  /// n_max of Algorithm 2 (the paper never needed more than four); 0: no rounds, only the
+  /// fragments' dissolution (min_segment_points).
   int max_rounds = 4;
   /// Assignment sweeps per round at most (each sweep strictly lowers every moved point's
   /// distance to its primitive, so they end anyway; this bounds the time).
@@ -27,6 +28,11 @@ struct BoundaryRefinementOptions
   /// How the clusters' primitives are fitted each round.
   SegmentFitOptions fit;
   int threads = 0;
+  /// Clusters with fewer points than this (fragments, segment_merging.h) are treated as
+  /// having no primitive, so their points leave for adjacent clusters: those of the input
+  /// during the rounds, then, in up to three further rounds, those the rounds left that
+  /// small. 0: none.
+  std::size_t min_segment_points = 0;
 };
 
 struct BoundaryRefinementResult
@@ -42,14 +48,10 @@ struct BoundaryRefinementResult
 /// \param graph U (the paper walks the k-NN arcs; U holds them both ways).
 /// \param movable optional, indexed by label: only points of labels marked true move, and only
 ///        to such labels (the local variant: a selected cluster and its neighbours).
-/// \param dissolve optional, indexed by label: labels marked true are treated as having no
-///        primitive, so their points leave for adjacent clusters (fragments, see
-///        segment_merging.h).
 BoundaryRefinementResult
 refineBoundaries(const PointData& data, const NeighbourGraph& graph,
                  std::vector<std::uint32_t>& labels, const BoundaryRefinementOptions& options,
-                 const std::vector<bool>* movable = nullptr,
-                 const std::vector<bool>* dissolve = nullptr);
+                 const std::vector<bool>* movable = nullptr);
 
 /// The labels of the clusters adjacent to `label` in U (excluding it), ascending.
 std::vector<std::uint32_t>
