@@ -1,10 +1,12 @@
 # Benchmarks and quality evaluations (Release builds; not part of the test suite).
-add_executable(hps_eval_generator evaluate_generator.cpp)
-target_link_libraries(hps_eval_generator PRIVATE hps_core hps_generator)
-hps_set_warnings(hps_eval_generator)
-
 # Real data (docs/REAL_DATA.md): read from $HPS_DATA_DIR, else ../shared/data beside the repo.
 get_filename_component(HPS_BENCH_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_executable(hps_eval_generator evaluate_generator.cpp)
+target_link_libraries(hps_eval_generator PRIVATE hps_core hps_generator)
+# bench_args.h (lists, CSV) needs the data default even where no data is read.
+target_compile_definitions(hps_eval_generator PRIVATE HPS_DEFAULT_DATA_DIR="${HPS_BENCH_DATA_DIR}")
+hps_set_warnings(hps_eval_generator)
 foreach(tool shrec fit4cad)
   add_executable(hps_eval_${tool} evaluate_${tool}.cpp)
   target_link_libraries(hps_eval_${tool} PRIVATE hps_core)

@@ -19,20 +19,10 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "bench_settings.h"
 
 namespace {
-std::vector<std::string>
-split(const std::string& s)
-{
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty())
-      out.push_back(item);
-  return out;
-}
 
 struct Args
 {
@@ -55,7 +45,7 @@ parse(int argc, char** argv)
       return argv[++i];
     };
     if (k == "--models")
-      a.models = split(value());
+      a.models = hps_bench::splitList(value());
     else if (k == "--points")
       a.gen.points = std::stoul(value());
     else if (k == "--noise")
@@ -101,8 +91,6 @@ parse(int argc, char** argv)
       a.params.superpoint_normal_step = std::stod(value());
     else if (k == "--set")
       hps_bench::applySetting(a.params, value());
-    else if (k == "--refine-first")
-      a.params.refine_first_max_noise = 1; // always
     else if (k == "--splat")
       a.params.splat_weights = true;
     else if (k == "--no-sharpen")
@@ -136,11 +124,8 @@ main(int argc, char** argv)
 {
   try {
     const Args args = parse(argc, argv);
-    std::ofstream csv;
-    if (!args.csv.empty()) {
-      csv.open(args.csv);
-      csv << "model,points,noise,segments_true,segments_found,miou,type_accuracy,seconds\n";
-    }
+    std::ofstream csv = hps_bench::openCsv(
+        args.csv, "model,points,noise,segments_true,segments_found,miou,type_accuracy,seconds");
     std::printf("%-22s %7s %5s %5s %7s %7s %7s\n", "model", "points", "true", "found", "mIoU",
                 "type", "sec");
     double sum_iou = 0, sum_type = 0;

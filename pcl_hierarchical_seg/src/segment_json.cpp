@@ -294,12 +294,6 @@ primitiveFromCoefficients(const Reader& r, PrimitiveType type, const Json& list,
   return *p;
 }
 
-std::string
-readText(const std::string& path)
-{
-  return readTextFileOrThrow(path);
-}
-
 // ---- the tree ----------------------------------------------------------------------------
 
 /// Shortest round-trip text of a number; null for a value JSON cannot hold.
@@ -502,7 +496,7 @@ writeSegmentsJson(const std::string& path, const SegmentsDocument& document)
 SegmentsDocument
 readSegmentsJson(const std::string& path)
 {
-  return segmentsFromJson(readText(path), path);
+  return segmentsFromJson(readTextFileOrThrow(path), path);
 }
 
 const TreeNodeRecord&
@@ -651,7 +645,7 @@ treeFromJson(const std::string& json, const std::string& source)
 TreeDocument
 readTreeJson(const std::string& path)
 {
-  return treeFromJson(readText(path), path);
+  return treeFromJson(readTextFileOrThrow(path), path);
 }
 
 } // namespace hps

@@ -23,19 +23,6 @@
 
 namespace {
 
-double
-matchedMeanIou(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b)
-{
-  auto segments = [](const std::vector<std::uint32_t>& labels) {
-    std::uint32_t count = 0;
-    for (std::uint32_t l : labels)
-      if (l != hps::kUnlabelled)
-        count = std::max(count, l + 1);
-    return hps::segmentsFromLabels(labels, std::vector<hps::PrimitiveType>(count));
-  };
-  return hps::scoreSegmentation(segments(a), segments(b), a.size()).mean_iou;
-}
-
 struct Part
 {
   const char* model;
@@ -79,7 +66,8 @@ TEST_P(FastVsReference, SegmentationsAgree)
   reference.superpoint_radius = 0;
   const hps::PipelineResult f = hps::runSegmentationPipeline(m.points.positions, fast);
   const hps::PipelineResult r = hps::runSegmentationPipeline(m.points.positions, reference);
-  const double agreement = matchedMeanIou(r.segmentation.labels, f.segmentation.labels);
+  const double agreement =
+      hps::labellingAgreement(r.segmentation.labels, f.segmentation.labels);
   std::printf("  %s: %zu segments fast, %zu reference, mIoU between them %.3f; clustering "
               "%.2f s fast, %.2f s reference\n",
               GetParam().model, f.segmentation.segments.size(), r.segmentation.segments.size(),

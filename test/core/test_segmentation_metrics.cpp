@@ -92,3 +92,17 @@ TEST(SegmentationScore, SharedEdgePointsCountForEitherType)
   EXPECT_NEAR(s.mean_iou, (2.0 / 3.0 + 1.0) / 2, 1e-12);
   EXPECT_DOUBLE_EQ(s.type_accuracy, 1.0);
 }
+
+TEST(SegmentationScore, LabellingAgreementIgnoresLabelNumbers)
+{
+  const std::uint32_t none = 0xFFFFFFFFu;
+  const std::vector<std::uint32_t> a = { 0, 0, 0, 1, 1, 1, 2, 2 };
+  const std::vector<std::uint32_t> renumbered = { 5, 5, 5, 0, 0, 0, 3, 3 };
+  EXPECT_DOUBLE_EQ(hps::labellingAgreement(a, renumbered), 1.0);
+  // Segments 1 and 2 merged: segment 1 matches the union (IoU 3/5), segment 2 nothing.
+  const std::vector<std::uint32_t> merged = { 0, 0, 0, 1, 1, 1, 1, 1 };
+  EXPECT_NEAR(hps::labellingAgreement(a, merged), (1.0 + 0.6 + 0.0) / 3, 1e-12);
+  // Unlabelled points belong to no segment.
+  const std::vector<std::uint32_t> holes = { 0, 0, none, 1, 1, 1, 2, 2 };
+  EXPECT_NEAR(hps::labellingAgreement(a, holes), (2.0 / 3 + 1 + 1) / 3, 1e-12);
+}

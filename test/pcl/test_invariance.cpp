@@ -37,19 +37,6 @@ using hps_pcl_test::fastParameters;
 using hps_pcl_test::matchedMeanIou;
 using hps_pcl_test::xyzCloud;
 
-double
-coreMeanIou(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b)
-{
-  auto segments = [](const std::vector<std::uint32_t>& labels) {
-    std::uint32_t count = 0;
-    for (std::uint32_t l : labels)
-      if (l != hps::kUnlabelled)
-        count = std::max(count, l + 1);
-    return hps::segmentsFromLabels(labels, std::vector<hps::PrimitiveType>(count));
-  };
-  return hps::scoreSegmentation(segments(a), segments(b), a.size()).mean_iou;
-}
-
 class Invariance : public testing::TestWithParam<std::tuple<const char*, double>>
 {
 };
@@ -82,8 +69,8 @@ TEST_P(Invariance, UnchangedByScaleOffsetAndOrder)
   // that round-off can tip (not found yet; without superpoints every case here is 1.000),
   // measured 0.988 on plate_holes scaled by 1000. Refining before the joins was far worse
   // (0.84) and is off by default for that reason (docs/DECISIONS.md D30).
-  EXPECT_GE(coreMeanIou(reference, labels(scaled)), 0.98) << "scale 1000";
-  EXPECT_GE(coreMeanIou(reference, labels(moved)), 0.98) << "offset";
+  EXPECT_GE(hps::labellingAgreement(reference, labels(scaled)), 0.98) << "scale 1000";
+  EXPECT_GE(hps::labellingAgreement(reference, labels(moved)), 0.98) << "offset";
 
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -95,7 +82,7 @@ TEST_P(Invariance, UnchangedByScaleOffsetAndOrder)
   std::vector<std::uint32_t> back(n);
   for (std::size_t i = 0; i < n; ++i)
     back[order[i]] = s[i];
-  EXPECT_GE(coreMeanIou(reference, back), 0.98) << "shuffled";
+  EXPECT_GE(hps::labellingAgreement(reference, back), 0.98) << "shuffled";
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, Invariance,

@@ -1,6 +1,8 @@
 #include <pcl_hierarchical_seg/core/hungarian.h>
+#include <pcl_hierarchical_seg/core/segmentation.h>
 #include <pcl_hierarchical_seg/core/segmentation_metrics.h>
 
+#include <algorithm>
 #include <unordered_map>
 
 namespace hps {
@@ -90,6 +92,20 @@ segmentsFromLabels(const std::vector<std::uint32_t>& labels,
     if (labels[p] < segments.size())
       segments[labels[p]].points.push_back(static_cast<PointIndex>(p));
   return segments;
+}
+
+double
+labellingAgreement(const std::vector<std::uint32_t>& reference,
+                   const std::vector<std::uint32_t>& other)
+{
+  auto segments = [](const std::vector<std::uint32_t>& labels) {
+    std::uint32_t count = 0;
+    for (std::uint32_t l : labels)
+      if (l != kUnlabelled)
+        count = std::max(count, l + 1);
+    return segmentsFromLabels(labels, std::vector<PrimitiveType>(count));
+  };
+  return scoreSegmentation(segments(reference), segments(other), reference.size()).mean_iou;
 }
 
 } // namespace hps

@@ -44,4 +44,10 @@ std::vector<LabelledSegment>
 segmentsFromLabels(const std::vector<std::uint32_t>& labels,
                    const std::vector<PrimitiveType>& type_of_label);
 
+/// How far two segmentations of the same points agree, whatever their label numbers: the
+/// matched mean IoU of `other`'s segments against `reference`'s (types ignored).
+double
+labellingAgreement(const std::vector<std::uint32_t>& reference,
+                   const std::vector<std::uint32_t>& other);
+
 } // namespace hps
