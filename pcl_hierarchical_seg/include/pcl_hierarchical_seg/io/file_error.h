@@ -41,24 +41,6 @@ private:
   std::string problem_;
 };
 
-/// generator::writeFileAtomically (a temporary next to `path`, renamed over it: `path` is
-/// complete or untouched), with failures as FileError.
-inline void
-writeFileAtomicallyOrThrow(const std::string& path,
-                           const std::function<void(const std::string&)>& write)
-{
-  try {
-    generator::writeFileAtomically(path, write);
-  } catch (const std::runtime_error& e) {
-    // writeFileAtomically says "cannot write 'PATH': why"; the FileError names the file.
-    std::string why = e.what();
-    const std::string prefix = "cannot write '" + path + "': ";
-    if (why.compare(0, prefix.size(), prefix) == 0)
-      why = why.substr(prefix.size());
-    throw FileError(path, "cannot write the file: " + why);
-  }
-}
-
 /// A regular file's whole content; FileError when it is missing, not a regular file or
 /// unreadable.
 inline std::string
@@ -77,19 +59,39 @@ readTextFileOrThrow(const std::string& path)
   return text.str();
 }
 
-/// writeFileAtomicallyOrThrow for a text.
+namespace detail {
+/// Runs one of generator's atomic writers, its failure ("cannot write 'PATH': why") as a
+/// FileError naming the file.
+template <typename Write>
+void
+writeAtomicallyOrThrow(const std::string& path, const Write& write)
+{
+  try {
+    write();
+  } catch (const std::runtime_error& e) {
+    std::string why = e.what();
+    const std::string prefix = "cannot write '" + path + "': ";
+    if (why.compare(0, prefix.size(), prefix) == 0)
+      why = why.substr(prefix.size());
+    throw FileError(path, "cannot write the file: " + why);
+  }
+}
+} // namespace detail
+
+/// generator::writeFileAtomically (a temporary next to `path`, renamed over it: `path` is
+/// complete or untouched), with failures as FileError.
+inline void
+writeFileAtomicallyOrThrow(const std::string& path,
+                           const std::function<void(const std::string&)>& write)
+{
+  detail::writeAtomicallyOrThrow(path, [&] { generator::writeFileAtomically(path, write); });
+}
+
+/// generator::writeTextFileAtomically, with failures as FileError.
 inline void
 writeTextFileAtomicallyOrThrow(const std::string& path, const std::string& text)
 {
-  writeFileAtomicallyOrThrow(path, [&](const std::string& temporary) {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error("cannot create the file");
-    out << text;
-    out.close();
-    if (!out)
-      throw std::runtime_error("writing failed (disk full?)");
-  });
+  detail::writeAtomicallyOrThrow(path, [&] { generator::writeTextFileAtomically(path, text); });
 }
 
 } // namespace hps
