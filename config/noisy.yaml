@@ -22,6 +22,7 @@ normal_length: 0.5             # normal term of Cost(e), in point spacings (0: t
 superpoint_radius: 3           # superpoints as the tree's bottom level: radius in point spacings (0: off)
 superpoint_normal_step: 12     # superpoints: normal step (degrees)
 superpoint_size: 64            # superpoints: largest size (points)
+superpoint_planes: false       # superpoints: merges inside one cost the plane's residual alone
 
 # The cut (section 3.2).
 cut: inlier_test               # inlier_test | stop_at_first_violation | skip_violating_merges | segment_count
@@ -32,6 +33,7 @@ distance_floor: 0.002          # inlier test: smallest distance limit (fraction 
 inlier_fraction: 0.99          # inlier test: fraction of points within the distance limit
 max_normal_angle: 25           # inlier test: normal angle limit (degrees)
 normal_fraction: 0.9           # inlier test: fraction of normals within the angle limit
+spine_search: true             # inlier test: bisect chains of small merges (false: every node top-down)
 noise_level: 0                 # noise level, fraction of the diagonal (0: measured on the cloud)
 merge_neighbours: true         # join adjacent segments one primitive explains
 refine_first_max_noise: 0      # run Algorithm 2 before the joins too below this noise level (0: never, 1: always)

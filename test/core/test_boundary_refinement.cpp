@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
+
 #include "primitive_sampling.h"
 
 using namespace hps_test;
@@ -78,4 +81,56 @@ TEST(BoundaryRefinement, SliversDissolveAndTheLocalVariantStaysLocal)
     EXPECT_EQ(local[p] == 1u, labels[p] == 1u);
   EXPECT_EQ(std::count(local.begin(), local.end(), 2u), 0);
   EXPECT_EQ(hps::adjacentLabels(graph, r.truth, 0), (std::vector<std::uint32_t>{ 1 }));
+}
+
+// Points on the ridge itself lie on both planes: which is nearer is round-off. A fragment of
+// ridge points must dissolve the same way whatever the scale and the order of the input:
+// every one of them to the lower label (the tie rule), none by the last bit of a distance.
+TEST(BoundaryRefinement, RidgePointsTieToTheLowerLabelWhateverTheScaleOrOrder)
+{
+  // Mirror images of each other, so that the two planes' fits and each ridge point's two
+  // distances are equal but for round-off.
+  std::mt19937_64 rng(103);
+  Roof r = roof(rng, 600);
+  for (std::size_t i = 0; i < 600; ++i) {
+    const Eigen::Vector3d& p = r.data.positions[i];
+    r.data.positions[600 + i] = Eigen::Vector3d(p.x(), -p.y(), p.z());
+    const Eigen::Vector3d& n = r.data.normals[i];
+    r.data.normals[600 + i] = Eigen::Vector3d(n.x(), -n.y(), n.z());
+  }
+  const std::size_t sides = r.data.size();
+  for (int i = 0; i < 40; ++i) { // the fragment: points on the ridge line y = 0, z = 0
+    r.data.positions.emplace_back(0.05 * i, 0, 0);
+    r.data.normals.push_back(Eigen::Vector3d::UnitZ());
+    r.truth.push_back(2);
+  }
+  const auto refined = [&](double scale, const std::vector<std::size_t>& order) {
+    hps::PointData d;
+    std::vector<std::uint32_t> labels;
+    for (std::size_t i : order) {
+      d.positions.push_back(scale * r.data.positions[i]);
+      d.normals.push_back(r.data.normals[i]);
+      labels.push_back(r.truth[i]);
+    }
+    const hps::NeighbourGraph graph =
+        hps::symmetricKnnGraph(hps::bruteForceKnnTable(d.positions, 10), 10);
+    hps::BoundaryRefinementOptions o;
+    o.min_segment_points = 50;     // the 40 ridge points are a fragment
+    o.tie_distance = 1e-9 * scale; // in length units
+    hps::refineBoundaries(d, graph, labels, o);
+    std::vector<std::uint32_t> back(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+      back[order[i]] = labels[i];
+    return back;
+  };
+  std::vector<std::size_t> order(r.data.size());
+  std::iota(order.begin(), order.end(), 0);
+  const std::vector<std::uint32_t> reference = refined(1.0, order);
+  for (std::size_t p = sides; p < reference.size(); ++p)
+    EXPECT_EQ(reference[p], 0u) << "ridge point " << p - sides;
+  for (std::size_t p = 0; p < sides; ++p)
+    EXPECT_EQ(reference[p], r.truth[p]);
+  EXPECT_EQ(refined(1000.0 / 3.0, order), reference);
+  std::shuffle(order.begin(), order.end(), rng);
+  EXPECT_EQ(refined(1.0, order), reference);
 }

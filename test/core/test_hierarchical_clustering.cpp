@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <set>
 #include <tuple>
@@ -42,7 +43,7 @@ struct Merge
 {
   hps::NodeId low, high;
   double cost;
-  bool bridge;
+  int tier;   ///< 0 inside a superpoint, 1 an arc of U, 2 a bridge
   float bend; ///< the tie-break: 1 - cos of the angle between the mean normals, to 1e-3
   std::uint64_t far_anchor, near_anchor; ///< then the clusters' least place keys
 };
@@ -62,9 +63,11 @@ bendOf(const hps::PointData& data, const std::set<hps::PointIndex>& a,
 
 /// Algorithm 1 as printed, with nothing clever: every step recomputes the cost of every
 /// arc between the current clusters and contracts the least by the engine's tie rule.
+/// With `superpoints`, a pair of clusters joined by an arc of U inside one superpoint goes
+/// before every other pair (ClusteringOptions::superpoints).
 std::vector<Merge>
 naiveAlgorithmOne(const hps::PointData& data, const hps::NeighbourGraph& graph,
-                  double floor_rms)
+                  double floor_rms, const std::vector<std::uint32_t>& superpoints = {})
 {
   const std::size_t n = data.size();
   std::map<hps::NodeId, std::set<hps::PointIndex>> alive;
@@ -81,18 +84,25 @@ naiveAlgorithmOne(const hps::PointData& data, const hps::NeighbourGraph& graph,
   hps::NodeId next = static_cast<hps::NodeId>(n);
   while (alive.size() > 1) {
     // Arcs between current clusters: ordinary if any edge of U joins them.
-    std::map<std::pair<hps::NodeId, hps::NodeId>, bool> arcs; // (low, high) -> bridge
+    // (low, high) -> tier: 0 inside a superpoint, 1 an arc of U, 2 a bridge.
+    std::map<std::pair<hps::NodeId, hps::NodeId>, int> arcs;
     for (std::size_t i = 0; i < n; ++i)
       for (const hps::PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
-        if (owner[i] != owner[*j])
-          arcs[{ std::min(owner[i], owner[*j]), std::max(owner[i], owner[*j]) }] = false;
+        if (owner[i] != owner[*j]) {
+          const int tier = !superpoints.empty() && superpoints[i] == superpoints[*j] ? 0 : 1;
+          auto [at, fresh] = arcs.emplace(
+              std::make_pair(std::min(owner[i], owner[*j]), std::max(owner[i], owner[*j])),
+              tier);
+          if (!fresh)
+            at->second = std::min(at->second, tier);
+        }
     for (const auto& [i, j] : bridges)
       if (owner[i] != owner[j])
         arcs.emplace(std::make_pair(std::min(owner[i], owner[j]), std::max(owner[i], owner[j])),
-                     true);
+                     2);
     bool found = false;
     Merge best{};
-    for (const auto& [ends, bridge] : arcs) {
+    for (const auto& [ends, tier] : arcs) {
       std::vector<hps::PointIndex> u(alive[ends.first].begin(), alive[ends.first].end());
       u.insert(u.end(), alive[ends.second].begin(), alive[ends.second].end());
       const hps::PointSubset subset = hps::PointSubset::of(data, u.data(), u.size());
@@ -110,14 +120,13 @@ naiveAlgorithmOne(const hps::PointData& data, const hps::NeighbourGraph& graph,
       const Merge m{ ends.first,
                      ends.second,
                      cost,
-                     bridge,
+                     tier,
                      bendOf(data, alive[ends.first], alive[ends.second]),
                      std::max(anchor_a, anchor_b),
                      std::min(anchor_a, anchor_b) };
-      if (!found ||
-          std::tie(m.bridge, m.cost, m.bend, m.far_anchor, m.near_anchor, m.high, m.low) <
-              std::tie(best.bridge, best.cost, best.bend, best.far_anchor, best.near_anchor,
-                       best.high, best.low)) {
+      if (!found || std::tie(m.tier, m.cost, m.bend, m.far_anchor, m.near_anchor, m.high,
+                             m.low) < std::tie(best.tier, best.cost, best.bend, best.far_anchor,
+                                               best.near_anchor, best.high, best.low)) {
         best = m;
         found = true;
       }
@@ -141,19 +150,12 @@ graphOf(const hps::PointData& data, std::size_t k)
 {
   return hps::symmetricKnnGraph(hps::bruteForceKnnTable(data.positions, k), k);
 }
-} // namespace
 
-TEST(HierarchicalClustering, MatchesTheNaiveAlgorithmMergeForMerge)
+/// The tree makes the oracle's merges, in the oracle's order and at its costs.
+void
+expectOracleMerges(const hps::ClusterTree& tree, const std::vector<Merge>& oracle)
 {
-  std::mt19937_64 rng(91);
-  const Sample s = smallPart(rng, 50);
-  const hps::NeighbourGraph graph = graphOf(s.data, 6);
-  hps::ClusteringOptions options = hps::ClusteringOptions::reference();
-  options.cost_floor_rms = 1e-9;
-  const hps::ClusterTree tree = hps::buildClusterTree(s.data, graph, options);
-  const std::vector<Merge> oracle = naiveAlgorithmOne(s.data, graph, options.cost_floor_rms);
-  ASSERT_EQ(oracle.size(), s.data.size() - 1);
-  ASSERT_EQ(tree.nodeCount(), 2 * s.data.size() - 1);
+  ASSERT_EQ(tree.nodeCount(), 2 * oracle.size() + 1);
   for (std::size_t m = 0; m < oracle.size(); ++m) {
     const hps::NodeId node = tree.nodeOfMerge(m);
     const auto kids = tree.children(node);
@@ -163,21 +165,116 @@ TEST(HierarchicalClustering, MatchesTheNaiveAlgorithmMergeForMerge)
         << "merge " << m;
   }
 }
+} // namespace
 
-TEST(HierarchicalClustering, IsDeterministic)
+namespace {
+/// Superpoints for a test: cells of a grid of side `cell`, so that some cells hold two
+/// pieces of surface that no arc inside the cell joins.
+std::vector<std::uint32_t>
+gridCells(const hps::PointData& data, double cell)
 {
-  std::mt19937_64 rng(92);
-  const Sample s = smallPart(rng, 120);
+  std::map<std::tuple<long, long, long>, std::uint32_t> ids;
+  std::vector<std::uint32_t> label(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const Eigen::Vector3d& p = data.positions[i];
+    const auto key = std::make_tuple(std::lround(std::floor(p.x() / cell)),
+                                     std::lround(std::floor(p.y() / cell)),
+                                     std::lround(std::floor(p.z() / cell)));
+    label[i] = ids.emplace(key, static_cast<std::uint32_t>(ids.size())).first->second;
+  }
+  return label;
+}
+} // namespace
+
+// Reference mode, without superpoints and with them. With them, the first phase contracts
+// each superpoint piece on its own queue (on one thread or two) and then numbers the merges
+// as one global queue would have made them: merge for merge the oracle's either way.
+TEST(HierarchicalClustering, MatchesTheNaiveAlgorithmMergeForMerge)
+{
+  std::mt19937_64 rng(91);
+  const Sample s = smallPart(rng, 50);
+  const hps::NeighbourGraph graph = graphOf(s.data, 6);
+  hps::ClusteringOptions options = hps::ClusteringOptions::reference();
+  options.cost_floor_rms = 1e-9;
+  for (const double cell : { 0.0, 0.35 })
+    for (const int threads : { 1, 2 }) {
+      SCOPED_TRACE(cell > 0 ? "superpoints" : "no superpoints");
+      options.superpoints = cell > 0 ? gridCells(s.data, cell) : std::vector<std::uint32_t>{};
+      options.threads = threads;
+      const hps::ClusterTree tree = hps::buildClusterTree(s.data, graph, options);
+      const std::vector<Merge> oracle =
+          naiveAlgorithmOne(s.data, graph, options.cost_floor_rms, options.superpoints);
+      ASSERT_EQ(oracle.size(), s.data.size() - 1);
+      expectOracleMerges(tree, oracle);
+      if (cell > 0) {
+        // Not trivial: many merges inside superpoints, many between them.
+        std::size_t inside = 0;
+        for (const Merge& m : oracle)
+          inside += m.tier == 0;
+        EXPECT_GT(inside, s.data.size() / 2);
+        EXPECT_LT(inside, s.data.size() - 10);
+      }
+    }
+}
+
+// The fast default (lazy keys, sampled fits), without superpoints and with them: the same
+// tree on one thread and on two; with them, each superpoint piece is one subtree made before
+// any merge between pieces.
+TEST(HierarchicalClustering, IsDeterministicAndSuperpointPiecesAreSubtreesMadeFirst)
+{
+  std::mt19937_64 rng(96);
+  const Sample s = smallPart(rng, 150);
   const hps::NeighbourGraph graph = graphOf(s.data, 8);
   hps::ClusteringOptions options;
   options.cost_floor_rms = 1e-6;
-  const hps::ClusterTree a = hps::buildClusterTree(s.data, graph, options);
-  options.threads = 1;
-  const hps::ClusterTree b = hps::buildClusterTree(s.data, graph, options);
-  for (hps::NodeId n = 0; n < a.nodeCount(); ++n) {
-    ASSERT_EQ(a.children(n), b.children(n));
-    ASSERT_EQ(a.mergeCost(n), b.mergeCost(n));
+  hps::ClusterTree a;
+  for (const double cell : { 0.0, 0.2 }) {
+    options.superpoints = cell > 0 ? gridCells(s.data, cell) : std::vector<std::uint32_t>{};
+    options.threads = 2;
+    a = hps::buildClusterTree(s.data, graph, options);
+    options.threads = 1;
+    const hps::ClusterTree b = hps::buildClusterTree(s.data, graph, options);
+    for (hps::NodeId n = 0; n < a.nodeCount(); ++n) {
+      ASSERT_EQ(a.children(n), b.children(n));
+      ASSERT_EQ(a.mergeCost(n), b.mergeCost(n));
+    }
   }
+  // Pieces: points joined by arcs of U inside one superpoint (union-find).
+  const std::size_t n = s.data.size();
+  std::vector<std::size_t> owner(n);
+  for (std::size_t i = 0; i < n; ++i)
+    owner[i] = i;
+  const auto find = [&](std::size_t x) {
+    while (owner[x] != x)
+      x = owner[x] = owner[owner[x]];
+    return x;
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (const hps::PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
+      if (options.superpoints[i] == options.superpoints[*j])
+        owner[find(i)] = find(*j);
+  std::map<std::size_t, std::size_t> piece_size;
+  for (std::size_t i = 0; i < n; ++i)
+    ++piece_size[find(i)];
+  std::size_t inside_merges = 0;
+  for (const auto& [piece, size] : piece_size)
+    inside_merges += size - 1;
+  ASSERT_GT(piece_size.size(), 10u);
+  // Every merge among the first `inside_merges` stays inside one piece; the piece's top
+  // node holds exactly its points.
+  std::size_t tops = 0;
+  for (std::size_t m = 0; m < inside_merges; ++m) {
+    const hps::NodeId node = a.nodeOfMerge(m);
+    const hps::PointSpan pts = a.points(node);
+    const std::size_t piece = find(*pts.begin());
+    for (hps::PointIndex p : pts)
+      ASSERT_EQ(find(p), piece) << "merge " << m << " leaves its superpoint piece";
+    tops += pts.size() == piece_size[piece];
+  }
+  std::size_t multi = 0;
+  for (const auto& [piece, size] : piece_size)
+    multi += size > 1;
+  EXPECT_EQ(tops, multi);
 }
 
 TEST(HierarchicalClustering, JoinsComponentsLastThroughBridges)

@@ -37,6 +37,7 @@ unusualParameters()
   p.superpoint_radius = 1.5;
   p.superpoint_normal_step = 7;
   p.superpoint_size = 9;
+  p.superpoint_planes = !p.superpoint_planes;
   p.cut = CutMethod::SkipViolatingMerges;
   p.epsilon = 0.0123456789012345;
   p.segment_count = 12;
@@ -45,6 +46,7 @@ unusualParameters()
   p.inlier_fraction = 0.95;
   p.max_normal_angle = 12.5;
   p.normal_fraction = 0.75;
+  p.spine_search = !p.spine_search;
   p.noise_level = 1e-3;
   p.merge_neighbours = !p.merge_neighbours;
   p.refine_first_max_noise = 3e-5;

@@ -65,12 +65,12 @@ TEST_P(Invariance, UnchangedByScaleOffsetAndOrder)
     scaled[i] *= 1000;
     moved[i] += offset;
   }
-  // Nearly, not exactly: the superpoints' growth (superpoints.cpp) still takes a decision
-  // that round-off can tip (not found yet; without superpoints every case here is 1.000),
-  // measured 0.988 on plate_holes scaled by 1000. Refining before the joins was far worse
+  // Exactly: round-off tipped the choice between two faces for points on a sharp edge in
+  // Algorithm 2 (0.83 on stepped_shaft scaled) until a move had to be closer by more than
+  // BoundaryRefinementOptions::tie_distance. Refining before the joins is not invariant
   // (0.84) and is off by default for that reason (docs/DECISIONS.md D30).
-  EXPECT_GE(hps::labellingAgreement(reference, labels(scaled)), 0.98) << "scale 1000";
-  EXPECT_GE(hps::labellingAgreement(reference, labels(moved)), 0.98) << "offset";
+  EXPECT_EQ(labels(scaled), reference) << "scale 1000";
+  EXPECT_EQ(labels(moved), reference) << "offset";
 
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);

@@ -3,6 +3,7 @@
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <omp.h>
@@ -106,7 +107,13 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
             if (other == own || other == best || !isMovable(movable, other))
               continue;
             const double d = distanceTo(other, x);
-            if (d < best_d) { // strictly closer: ties keep the point where it is
+            // Closer by more than the tie distance; a tie keeps the point where it is, or
+            // (leaving) gives it to the lower label: round-off and the order of the point's
+            // neighbours (the input's, among equal distances) cannot decide.
+            const bool closer = d < best_d - options.tie_distance;
+            const bool tie_to_lower =
+                best != own && other < best && std::abs(d - best_d) <= options.tie_distance;
+            if (closer || tie_to_lower) {
               best_d = d;
               best = other;
             }

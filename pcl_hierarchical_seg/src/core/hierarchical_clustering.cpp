@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <omp.h>
 #include <queue>
 #include <stdexcept>
@@ -67,14 +68,67 @@ struct Scratch
   std::vector<PointIndex> points;
 };
 
+using ArcQueue = std::priority_queue<QueuedArc, std::vector<QueuedArc>, Later>;
+
+/// Where the clusters of the first phase come from: the connected pieces of the superpoints
+/// (points joined by arcs of U inside one superpoint), as point lists.
+struct Groups
+{
+  std::vector<std::size_t> first; ///< group g holds points[first[g] .. first[g + 1])
+  std::vector<PointIndex> points; ///< ascending within each group
+  std::vector<std::uint32_t> of;  ///< each point's group
+};
+
+Groups
+superpointGroups(const NeighbourGraph& graph, const std::vector<std::uint32_t>* superpoints)
+{
+  const std::size_t n = graph.size();
+  std::vector<PointIndex> owner(n);
+  std::iota(owner.begin(), owner.end(), 0);
+  auto find = [&](PointIndex x) {
+    while (owner[x] != x)
+      x = owner[x] = owner[owner[x]];
+    return x;
+  };
+  if (superpoints)
+    for (std::size_t i = 0; i < n; ++i)
+      for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
+        if ((*superpoints)[i] == (*superpoints)[*j]) {
+          const PointIndex a = find(static_cast<PointIndex>(i)), b = find(*j);
+          if (a != b)
+            owner[std::max(a, b)] = std::min(a, b); // the root is the least index
+        }
+  Groups g;
+  g.of.assign(n, 0);
+  std::vector<std::uint32_t> label(n, 0xFFFFFFFFu);
+  std::vector<std::size_t> size;
+  for (std::size_t i = 0; i < n; ++i) {
+    const PointIndex r = find(static_cast<PointIndex>(i));
+    if (label[r] == 0xFFFFFFFFu) {
+      label[r] = static_cast<std::uint32_t>(size.size());
+      size.push_back(0);
+    }
+    g.of[i] = label[r];
+    ++size[label[r]];
+  }
+  g.first.assign(size.size() + 1, 0);
+  for (std::size_t k = 0; k < size.size(); ++k)
+    g.first[k + 1] = g.first[k] + size[k];
+  g.points.resize(n);
+  std::vector<std::size_t> fill(g.first.begin(), g.first.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    g.points[fill[g.of[i]]++] = static_cast<PointIndex>(i);
+  return g;
+}
+
 class Engine
 {
 public:
   Engine(const PointData& data, const NeighbourGraph& graph, const ClusteringOptions& options,
          const std::vector<std::uint32_t>* superpoints) :
     data_(data),
-    options_(options), n_(data.size()), sampled_(options.sample_size > 0),
-    capacity_(options.sample_size)
+    graph_(graph), options_(options), n_(data.size()), sampled_(options.sample_size > 0),
+    capacity_(options.sample_size), groups_(superpointGroups(graph, superpoints))
   {
     const std::size_t nodes = 2 * n_ - 1;
     if (sampled_) {
@@ -92,8 +146,9 @@ public:
     for (std::size_t i = 0; i < n_; ++i)
       rank_[i] = sampleRank(anchor_[i]);
     own_cost_.assign(nodes, 0);
+    inner_cost_.assign(nodes, 0);
     adjacency_.resize(nodes);
-    alive_.assign(nodes, false);
+    alive_.assign(nodes, 0);
     for (std::size_t i = 0; i < n_; ++i) {
       const double w = data.weights.empty() ? 1.0 : data.weights[i];
       if (sampled_) {
@@ -108,21 +163,8 @@ public:
       weight_[i] = w;
       if (!data.normals.empty())
         normal_sum_[i] = w * data.normals[i];
-      alive_[i] = true;
-      for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j) {
-        const bool inside = superpoints && (*superpoints)[i] == (*superpoints)[*j];
-        adjacency_[i].push_back({ *j, inside ? kSuperpointTier : kGraphTier, 0.0 });
-      }
+      alive_[i] = 1;
     }
-    std::vector<PointIndex> component;
-    const std::size_t count = connectedComponents(graph, component);
-    for (const auto& [i, j] : componentBridges(data.positions, component, count)) {
-      adjacency_[i].push_back({ j, kBridgeTier, 0.0 });
-      adjacency_[j].push_back({ i, kBridgeTier, 0.0 });
-    }
-    for (auto& list : adjacency_)
-      std::sort(list.begin(), list.end(),
-                [](const Neighbour& a, const Neighbour& b) { return a.node < b.node; });
     threads_ = options.threads > 0 ? options.threads : omp_get_max_threads();
     scratch_.resize(static_cast<std::size_t>(threads_));
     floor2_ = options.cost_floor_rms * options.cost_floor_rms;
@@ -131,46 +173,245 @@ public:
   std::vector<MergeRecord>
   run()
   {
-    // The initial arcs join two single points: nothing fits two points, so they cost 0.
-    for (std::size_t i = 0; i < n_; ++i)
-      for (const Neighbour& nb : adjacency_[i])
-        if (nb.node > i)
-          push(nb.tier, 0.0, nb.node, static_cast<NodeId>(i), PrimitiveType::Plane, false,
-               true);
-    std::vector<MergeRecord> merges;
-    merges.reserve(n_ - 1);
+    merges_.resize(n_ - 1);
+    std::vector<NodeId> root(groups_.first.size() - 1);
+    const std::size_t inside = contractGroups(root);
+    if (options_.progress && inside > 0)
+      options_.progress(inside, n_ - 1);
+    linkGroups(root);
     const std::size_t report_every = std::max<std::size_t>(1, (n_ - 1) / 100);
-    while (!queue_.empty() && merges.size() + 1 < n_) {
+    std::size_t done = inside;
+    while (!queue_.empty() && done + 1 < n_) {
       QueuedArc arc = queue_.top();
       queue_.pop();
       if (!alive_[arc.high] || !alive_[arc.low])
         continue; // an end was merged since: the arc now lives on at the new node
-      if (!arc.fresh) {
-        // A lower bound reached the top: price the arc, and merge only if it still leads.
-        const ArcCost c = evaluate(arc.high, arc.low, scratch_[0]);
-        arc.cost = std::max(c.cost, 0.0);
-        arc.type = c.type;
-        arc.has_fit = c.has_fit;
-        arc.fresh = true;
-        setKnown(arc.high, arc.low, arc.cost);
-        if (!queue_.empty() && queue_.top().key() < arc.key()) {
-          queue_.push(arc);
-          continue;
-        }
-      }
-      merges.push_back(contract(arc, static_cast<NodeId>(n_ + merges.size())));
-      if (options_.progress && merges.size() % report_every == 0)
-        options_.progress(merges.size(), n_ - 1);
+      if (!arc.fresh && !priceLeader(arc, queue_, scratch_[0]))
+        continue;
+      merges_[done] = contract(arc, static_cast<NodeId>(n_ + done), queue_, scratch_[0], true);
+      ++done;
+      if (options_.progress && done % report_every == 0)
+        options_.progress(done, n_ - 1);
     }
-    if (merges.size() + 1 != n_)
+    if (done + 1 != n_)
       throw std::logic_error("buildClusterTree: the graph with bridges is not connected");
-    return merges;
+    return std::move(merges_);
   }
 
 private:
-  /// Cost(e) for the union of clusters a and b.
+  /// The first phase: every group (a superpoint's connected piece) contracted to one cluster
+  /// by its own arcs, as Algorithm 1 orders them. Arcs inside a group all go before any other
+  /// arc and no merge inside one group changes the cost of an arc inside another, so each
+  /// group runs on its own queue (small, and in parallel) with the same merges as one global
+  /// queue would make; the merges are then put in the order the global queue would pop them
+  /// (by their keys, each group's in its own order) and numbered in that order.
+  /// \param root out: each group's top node.
+  /// \return the merges made (written to merges_[0 .. return)).
+  std::size_t
+  contractGroups(std::vector<NodeId>& root)
+  {
+    const std::size_t groups = root.size();
+    std::vector<std::size_t> first_merge(groups + 1, 0); // temporary ids by group
+    for (std::size_t g = 0; g < groups; ++g)
+      first_merge[g + 1] = first_merge[g] + (groups_.first[g + 1] - groups_.first[g] - 1);
+    const std::size_t total = first_merge[groups];
+    for (std::size_t g = 0; g < groups; ++g)
+      root[g] = groups_.points[groups_.first[g]];
+    if (total == 0)
+      return 0;
+    std::vector<QueuedArc> popped(total); // each merge's arc, for the global order
+#pragma omp parallel num_threads(threads_)
+    {
+      Scratch& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+      ArcQueue queue;
+#pragma omp for schedule(dynamic, 16)
+      for (std::size_t g = 0; g < groups; ++g) {
+        if (first_merge[g + 1] == first_merge[g])
+          continue;
+        const std::uint32_t group = static_cast<std::uint32_t>(g);
+        for (std::size_t k = groups_.first[g]; k < groups_.first[g + 1]; ++k) {
+          const PointIndex i = groups_.points[k];
+          for (const PointIndex* j = graph_.begin(i); j != graph_.end(i); ++j)
+            if (groups_.of[*j] == group)
+              adjacency_[i].push_back({ *j, kSuperpointTier, 0.0 });
+          sortByNode(adjacency_[i]);
+          for (const Neighbour& nb : adjacency_[i])
+            if (nb.node > i)
+              push(queue, kSuperpointTier, 0.0, nb.node, i, PrimitiveType::Plane, false, true);
+        }
+        std::size_t next = first_merge[g];
+        while (!queue.empty()) {
+          QueuedArc arc = queue.top();
+          queue.pop();
+          if (!alive_[arc.high] || !alive_[arc.low])
+            continue;
+          if (!arc.fresh && !priceLeader(arc, queue, scratch))
+            continue;
+          const NodeId self = static_cast<NodeId>(n_ + next);
+          merges_[next] = contract(arc, self, queue, scratch, false);
+          popped[next] = arc;
+          root[g] = self;
+          ++next;
+        }
+      }
+    }
+    renumberInGlobalOrder(first_merge, popped, root);
+    return total;
+  }
+
+  /// Renumbers the first phase's nodes (made group by group) in the order one global queue
+  /// pops their arcs: the groups' merge sequences interleaved by their keys.
+  void
+  renumberInGlobalOrder(const std::vector<std::size_t>& first_merge,
+                        const std::vector<QueuedArc>& popped, std::vector<NodeId>& root)
+  {
+    const std::size_t total = popped.size();
+    using Head = std::pair<std::size_t, std::size_t>; // (next merge, group)
+    const auto later = [&](const Head& a, const Head& b) {
+      const auto ka = popped[a.first].key(), kb = popped[b.first].key();
+      // The ids in the keys are temporary: compare without them.
+      const auto ta = std::tie(std::get<0>(ka), std::get<1>(ka), std::get<2>(ka),
+                               std::get<3>(ka), std::get<4>(ka));
+      const auto tb = std::tie(std::get<0>(kb), std::get<1>(kb), std::get<2>(kb),
+                               std::get<3>(kb), std::get<4>(kb));
+      return ta != tb ? ta > tb : a.second > b.second;
+    };
+    std::priority_queue<Head, std::vector<Head>, decltype(later)> heads(later);
+    for (std::size_t g = 0; g + 1 < first_merge.size(); ++g)
+      if (first_merge[g + 1] > first_merge[g])
+        heads.push({ first_merge[g], g });
+    std::vector<NodeId> renamed(total); // temporary index -> final index
+    for (std::size_t order = 0; order < total; ++order) {
+      const auto [m, g] = heads.top();
+      heads.pop();
+      renamed[m] = static_cast<NodeId>(order);
+      if (m + 1 < first_merge[g + 1])
+        heads.push({ m + 1, g });
+    }
+    const auto node = [&](NodeId id) {
+      return id < n_ ? id : static_cast<NodeId>(n_ + renamed[id - n_]);
+    };
+    for (std::size_t m = 0; m < total; ++m) {
+      MergeRecord& r = merges_[m];
+      r.left = node(r.left);
+      r.right = node(r.right);
+    }
+    for (NodeId& r : root)
+      r = node(r);
+    const auto permute = [&](auto& values, std::size_t offset) {
+      std::vector<typename std::decay_t<decltype(values)>::value_type> moved(total);
+      for (std::size_t m = 0; m < total; ++m)
+        moved[renamed[m]] = std::move(values[offset + m]);
+      std::move(moved.begin(), moved.end(),
+                values.begin() + static_cast<std::ptrdiff_t>(offset));
+    };
+    permute(merges_, 0);
+    permute(count_, n_);
+    permute(weight_, n_);
+    permute(own_cost_, n_);
+    permute(inner_cost_, n_);
+    permute(normal_sum_, n_);
+    permute(anchor_, n_);
+    permute(alive_, n_);
+    if (sampled_) {
+      permute(samples_, n_);
+      permute(moments_, n_);
+    } else {
+      permute(members_, n_);
+    }
+  }
+
+  /// The second phase's graph: an arc between two groups' clusters wherever U has an arc
+  /// between their points (tier 1), and the bridges between U's components (tier 2); all
+  /// queued, with their costs or (lazily) lower bounds.
+  void
+  linkGroups(const std::vector<NodeId>& root)
+  {
+    std::vector<std::vector<Neighbour>> around(root.size());
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads_)
+    for (std::size_t g = 0; g < root.size(); ++g)
+      for (std::size_t k = groups_.first[g]; k < groups_.first[g + 1]; ++k) {
+        const PointIndex i = groups_.points[k];
+        for (const PointIndex* j = graph_.begin(i); j != graph_.end(i); ++j)
+          if (groups_.of[*j] != g)
+            around[g].push_back({ root[groups_.of[*j]], kGraphTier, 0.0 });
+      }
+    std::vector<PointIndex> component;
+    const std::size_t count = connectedComponents(graph_, component);
+    for (const auto& [i, j] : componentBridges(data_.positions, component, count)) {
+      around[groups_.of[i]].push_back({ root[groups_.of[j]], kBridgeTier, 0.0 });
+      around[groups_.of[j]].push_back({ root[groups_.of[i]], kBridgeTier, 0.0 });
+    }
+    for (std::size_t g = 0; g < root.size(); ++g) {
+      std::vector<Neighbour>& list = around[g];
+      std::sort(list.begin(), list.end(), [](const Neighbour& a, const Neighbour& b) {
+        return a.node != b.node ? a.node < b.node : a.tier < b.tier;
+      });
+      list.erase(
+          std::unique(list.begin(), list.end(),
+                      [](const Neighbour& a, const Neighbour& b) { return a.node == b.node; }),
+          list.end()); // keeps each pair's lowest tier
+      adjacency_[root[g]] = std::move(list);
+    }
+    // Arcs between single points cost 0 (nothing fits two points); others are priced now
+    // (eager) or queued with the larger of their ends' merge costs (lazy: a lower bound).
+    std::vector<std::pair<NodeId, std::size_t>> arcs; // (end, position in its list)
+    for (const NodeId a : root)
+      for (std::size_t k = 0; k < adjacency_[a].size(); ++k)
+        if (adjacency_[a][k].node > a)
+          arcs.emplace_back(a, k);
+    std::vector<ArcCost> costs(arcs.size());
+    const bool eager = !options_.lazy_updates;
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads_) if (eager)
+    for (std::size_t k = 0; k < arcs.size(); ++k) {
+      const auto [a, at] = arcs[k];
+      const Neighbour& nb = adjacency_[a][at];
+      if (eager)
+        costs[k] = evaluate(nb.node, a, nb.tier,
+                            scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+    }
+    for (std::size_t k = 0; k < arcs.size(); ++k) {
+      const auto [a, at] = arcs[k];
+      const Neighbour nb = adjacency_[a][at];
+      if (eager || count_[a] + count_[nb.node] < 3) {
+        setKnown(a, nb.node, costs[k].cost);
+        push(queue_, nb.tier, costs[k].cost, nb.node, a, costs[k].type, costs[k].has_fit, true);
+      } else {
+        const double bound = std::max(inner_cost_[a], inner_cost_[nb.node]);
+        setKnown(a, nb.node, bound);
+        push(queue_, nb.tier, bound, nb.node, a, PrimitiveType::Plane, false, false);
+      }
+    }
+  }
+
+  static void
+  sortByNode(std::vector<Neighbour>& list)
+  {
+    std::sort(list.begin(), list.end(),
+              [](const Neighbour& a, const Neighbour& b) { return a.node < b.node; });
+  }
+
+  /// A lower bound reached the top of `queue`: prices the arc and returns true if it still
+  /// leads (merge it now), else queues it again with its cost.
+  bool
+  priceLeader(QueuedArc& arc, ArcQueue& queue, Scratch& scratch)
+  {
+    const ArcCost c = evaluate(arc.high, arc.low, arc.tier, scratch);
+    arc.cost = std::max(c.cost, 0.0);
+    arc.type = c.type;
+    arc.has_fit = c.has_fit;
+    arc.fresh = true;
+    setKnown(arc.high, arc.low, arc.cost);
+    if (!queue.empty() && queue.top().key() < arc.key()) {
+      queue.push(arc);
+      return false;
+    }
+    return true;
+  }
+
+  /// Cost(e) for the union of clusters a and b, joined by an arc of the given tier.
   ArcCost
-  evaluate(NodeId a, NodeId b, Scratch& scratch) const
+  evaluate(NodeId a, NodeId b, std::uint8_t tier, Scratch& scratch) const
   {
     // The two ends in the order of their anchors, not their ids: sums then run in the same
     // order whatever the input order, so round-off cannot make the tree depend on it.
@@ -182,14 +423,24 @@ private:
     std::vector<PointIndex>& buffer = scratch.points;
     double weight_scale = 1.0;
     PrimitiveMask types = options_.primitives;
+    if (tier == kSuperpointTier && options_.planes_inside_superpoints &&
+        (types & maskOf(PrimitiveType::Plane)))
+      types = maskOf(PrimitiveType::Plane);
     double plane_cost = -1;
     if (sampled_) {
-      mergeSamples(samples_[a], samples_[b], rank_, capacity_, buffer);
       // The plane is exact from moments; the other types are fitted on the sample.
       if (types & maskOf(PrimitiveType::Plane)) {
         plane_cost = moments_[a].merged(moments_[b]).planeResidual(options_.normal_weight);
         types &= static_cast<PrimitiveMask>(~maskOf(PrimitiveType::Plane));
       }
+      if (types == 0) {
+        const double union_weight = weight_[a] + weight_[b];
+        c.type = PrimitiveType::Plane;
+        c.has_fit = true;
+        c.cost = plane_cost <= floor2_ * union_weight ? 0.0 : plane_cost;
+        return c;
+      }
+      mergeSamples(samples_[a], samples_[b], rank_, capacity_, buffer);
     } else {
       buffer.clear();
       buffer.insert(buffer.end(), members_[a].begin(), members_[a].end());
@@ -221,11 +472,11 @@ private:
 
   /// Queues arc {a, b} (a > b).
   void
-  push(std::uint8_t tier, double cost, NodeId a, NodeId b, PrimitiveType type, bool has_fit,
-       bool fresh)
+  push(ArcQueue& queue, std::uint8_t tier, double cost, NodeId a, NodeId b, PrimitiveType type,
+       bool has_fit, bool fresh) const
   {
-    queue_.push({ tier, cost, bend(a, b), std::max(anchor_[a], anchor_[b]),
-                  std::min(anchor_[a], anchor_[b]), a, b, type, has_fit, fresh });
+    queue.push({ tier, cost, bend(a, b), std::max(anchor_[a], anchor_[b]),
+                 std::min(anchor_[a], anchor_[b]), a, b, type, has_fit, fresh });
   }
 
   /// 1 - cos of the angle between the clusters' mean normals, rounded to 1e-3 so that
@@ -277,8 +528,11 @@ private:
     return fitWithResidual(type, PointSubset::of(data_, m.data(), m.size()));
   }
 
+  /// Merges the arc's two ends into node `self`, re-keying its arcs into `queue`.
+  /// \param parallel whether the arcs of an eager update may be priced on several threads
+  ///        (not from inside the first phase's parallel loop).
   MergeRecord
-  contract(const QueuedArc& arc, NodeId self)
+  contract(const QueuedArc& arc, NodeId self, ArcQueue& queue, Scratch& scratch, bool parallel)
   {
     MergeRecord record;
     // Left is the child with the smaller anchor: the depth-first point order of the tree (and
@@ -291,6 +545,7 @@ private:
     count_[self] = count_[arc.low] + count_[arc.high];
     weight_[self] = weight_[arc.low] + weight_[arc.high];
     own_cost_[self] = arc.cost;
+    inner_cost_[self] = std::max({ arc.cost, inner_cost_[arc.low], inner_cost_[arc.high] });
     normal_sum_[self] = normal_sum_[arc.low] + normal_sum_[arc.high];
     anchor_[self] = std::min(anchor_[arc.low], anchor_[arc.high]);
     record.weight_sum = weight_[self];
@@ -357,7 +612,7 @@ private:
 
     if (options_.lazy_updates) {
       for (const Neighbour& nb : merged)
-        push(nb.tier, nb.known, self, nb.node, PrimitiveType::Plane, false, false);
+        push(queue, nb.tier, nb.known, self, nb.node, PrimitiveType::Plane, false, false);
       return record;
     }
     // Eager: re-key every arc at the new node now (Algorithm 1, line 9). The unions are
@@ -367,21 +622,26 @@ private:
     for (const Neighbour& nb : merged)
       work += std::min(count_[nb.node] + count_[self],
                        sampled_ ? capacity_ * 2 : count_[nb.node] + count_[self]);
-    const bool parallel = threads_ > 1 && merged.size() > 1 && work > 20000;
-#pragma omp parallel for schedule(dynamic) num_threads(threads_) if (parallel)
-    for (std::size_t k = 0; k < merged.size(); ++k)
-      costs[k] = evaluate(self, merged[k].node,
-                          scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+    if (parallel && threads_ > 1 && merged.size() > 1 && work > 20000) {
+#pragma omp parallel for schedule(dynamic) num_threads(threads_)
+      for (std::size_t k = 0; k < merged.size(); ++k)
+        costs[k] = evaluate(self, merged[k].node, merged[k].tier,
+                            scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+    } else {
+      for (std::size_t k = 0; k < merged.size(); ++k)
+        costs[k] = evaluate(self, merged[k].node, merged[k].tier, scratch);
+    }
     for (std::size_t k = 0; k < merged.size(); ++k) {
       merged[k].known = costs[k].cost;
       setKnown(merged[k].node, self, costs[k].cost);
-      push(merged[k].tier, costs[k].cost, self, merged[k].node, costs[k].type, costs[k].has_fit,
-           true);
+      push(queue, merged[k].tier, costs[k].cost, self, merged[k].node, costs[k].type,
+           costs[k].has_fit, true);
     }
     return record;
   }
 
   const PointData& data_;
+  const NeighbourGraph& graph_;
   const ClusteringOptions& options_;
   std::size_t n_;
   bool sampled_;
@@ -394,13 +654,16 @@ private:
   std::vector<std::size_t> count_;
   std::vector<double> weight_;
   std::vector<double> own_cost_;            ///< each node's merge cost
+  std::vector<double> inner_cost_;          ///< the largest merge cost in each node's subtree
   std::vector<Eigen::Vector3d> normal_sum_; ///< sum of w n over each node's points
   std::vector<std::uint64_t> anchor_;       ///< each node's least place key (placeKeys)
   std::vector<std::uint64_t> rank_;         ///< each point's sample rank
+  Groups groups_;                           ///< the first phase's groups (superpoint pieces)
   std::vector<std::vector<Neighbour>> adjacency_;
-  std::vector<bool> alive_;
+  std::vector<char> alive_; ///< char, not bool: the first phase writes it from two threads
   std::vector<Scratch> scratch_;
-  std::priority_queue<QueuedArc, std::vector<QueuedArc>, Later> queue_;
+  ArcQueue queue_;                  ///< the second phase's queue
+  std::vector<MergeRecord> merges_; ///< merge m made node N + m
 };
 } // namespace
 

@@ -101,31 +101,88 @@ cutByInlierTest(const ClusterTree& tree, const PointData& data,
     return cut;
   const int nthreads = threads > 0 ? threads : omp_get_max_threads();
   const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
-  std::vector<NodeId> frontier = { tree.root() }, next;
-  std::vector<char> explained;
-  while (!frontier.empty()) {
-    explained.assign(frontier.size(), 0);
-#pragma omp parallel for schedule(dynamic) num_threads(nthreads)
-    for (std::size_t i = 0; i < frontier.size(); ++i) {
-      const NodeId n = frontier[i];
-      const PointSpan pts = tree.points(n);
-      bool ok = tree.isLeaf(n) || testInliers(data, pts.begin(), pts.size(), options).explained;
-      // An explained node still splits when its two children describe it better: the
-      // node's range holds the left child's points first.
-      if (ok && options.use_description_length && !tree.isLeaf(n) && pts.size() >= 16)
-        ok = !compareSplit(data, pts.begin(), pts.size(), tree.size(tree.children(n)[0]), mdl)
-                  .splitIsBetter();
-      explained[i] = ok;
+  const auto explained = [&](NodeId n) {
+    if (tree.isLeaf(n))
+      return true;
+    const PointSpan pts = tree.points(n);
+    bool ok = testInliers(data, pts.begin(), pts.size(), options).explained;
+    // An explained node still splits when its two children describe it better: the
+    // node's range holds the left child's points first.
+    if (ok && options.use_description_length && pts.size() >= 16)
+      ok = !compareSplit(data, pts.begin(), pts.size(), tree.size(tree.children(n)[0]), mdl)
+                .splitIsBetter();
+    return ok;
+  };
+  // The larger child, when the other is small enough to make the node a spine link.
+  const auto spineChild = [&](NodeId n) {
+    const auto kids = tree.children(n);
+    const bool left_big = tree.size(kids[0]) >= tree.size(kids[1]);
+    const NodeId big = left_big ? kids[0] : kids[1], small = left_big ? kids[1] : kids[0];
+    return static_cast<double>(tree.size(small)) <
+                   options.spine_fraction * static_cast<double>(tree.size(n))
+               ? big
+               : kNoNode;
+  };
+  // Tests one frontier node; on failure adds what is to be tried next to `next`.
+  const auto visit = [&](NodeId n, std::vector<NodeId>& found, std::vector<NodeId>& next) {
+    if (explained(n)) {
+      found.push_back(n);
+      return;
     }
+    std::vector<NodeId> spine = { n }; // spine[0] failed
+    for (NodeId c = spineChild(n); c != kNoNode && !tree.isLeaf(c); c = spineChild(c))
+      spine.push_back(c);
+    std::size_t first_ok = spine.size(); // index of the first explained spine node, if any
+    if (spine.size() > 2) {
+      std::size_t failed = 0, step = 1;
+      while (first_ok == spine.size()) {
+        const std::size_t at = std::min(failed + step, spine.size() - 1);
+        if (explained(spine[at]))
+          first_ok = at;
+        else if (at == spine.size() - 1)
+          break;
+        else
+          failed = at;
+        step *= 2;
+      }
+      while (first_ok < spine.size() && first_ok - failed > 1) {
+        const std::size_t mid = failed + (first_ok - failed) / 2;
+        if (explained(spine[mid]))
+          first_ok = mid;
+        else
+          failed = mid;
+      }
+    } else {
+      spine.resize(1);
+    }
+    const std::size_t failing = std::min(first_ok, spine.size());
+    // Every spine node above the explained one failed: its small child is tried next.
+    for (std::size_t j = 0; j + 1 < failing; ++j) {
+      const auto kids = tree.children(spine[j]);
+      next.push_back(kids[0] == spine[j + 1] ? kids[1] : kids[0]);
+    }
+    if (first_ok < spine.size()) {
+      const auto kids = tree.children(spine[first_ok - 1]);
+      next.push_back(kids[0] == spine[first_ok] ? kids[1] : kids[0]);
+      found.push_back(spine[first_ok]);
+    } else {
+      const auto kids = tree.children(spine[failing - 1]);
+      next.push_back(kids[0]);
+      next.push_back(kids[1]);
+    }
+  };
+  std::vector<NodeId> frontier = { tree.root() }, next;
+  std::vector<std::vector<NodeId>> found, after;
+  while (!frontier.empty()) {
+    found.assign(frontier.size(), {});
+    after.assign(frontier.size(), {});
+#pragma omp parallel for schedule(dynamic) num_threads(nthreads)
+    for (std::size_t i = 0; i < frontier.size(); ++i)
+      visit(frontier[i], found[i], after[i]);
     next.clear();
     for (std::size_t i = 0; i < frontier.size(); ++i) {
-      if (explained[i]) {
-        cut.push_back(frontier[i]);
-      } else {
-        const auto kids = tree.children(frontier[i]);
-        next.push_back(kids[0]);
-        next.push_back(kids[1]);
-      }
+      cut.insert(cut.end(), found[i].begin(), found[i].end());
+      next.insert(next.end(), after[i].begin(), after[i].end());
     }
     frontier.swap(next);
   }

@@ -172,6 +172,7 @@ clusterPoints(const PointGeometry& geometry, const SegmentationParameters& param
     options.superpoints = growSuperpoints(geometry.data.positions, geometry.data.normals,
                                           geometry.graph, geometry.plane_residuals, so);
   }
+  options.planes_inside_superpoints = params.superpoint_planes;
   options.sample_size = params.sample_size;
   options.threads = params.threads;
   options.progress = progress;
@@ -197,6 +198,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   test.inlier_fraction = params.inlier_fraction;
   test.max_normal_angle = params.max_normal_angle * 3.14159265358979323846 / 180.0;
   test.normal_fraction = params.normal_fraction;
+  test.spine_fraction = params.spine_search ? test.spine_fraction : 0.0;
   test.use_description_length = params.segment_cost > 0;
   test.segment_cost = params.segment_cost;
   test.fit = fit;

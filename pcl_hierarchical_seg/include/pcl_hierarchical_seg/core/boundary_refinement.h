@@ -33,6 +33,13 @@ struct BoundaryRefinementOptions
   /// during the rounds, then, in up to three further rounds, those the rounds left that
   /// small. 0: none.
   std::size_t min_segment_points = 0;
+  /// A point moves only to a primitive closer than its own by more than this (length units):
+  /// a point on a sharp edge lies on both faces' primitives, and which is nearer by 1e-12 is
+  /// round-off (of a scale or an offset of the input), not geometry. The default, 1e-9 of
+  /// the diagonal in the core's frame, is far above that round-off (~1e-15) and far below
+  /// any noise or sampling step (1e-9 and 1e-8 measured alike on the generator's parts).
+  /// 0: any margin.
+  double tie_distance = 1e-9;
 };
 
 struct BoundaryRefinementResult

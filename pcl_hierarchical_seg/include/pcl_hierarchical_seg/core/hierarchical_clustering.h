@@ -44,6 +44,11 @@ struct ClusteringOptions
   /// patches, so the arbitrary early merges (section 3.3) stay inside patches instead of
   /// straddling edges. Empty: none.
   std::vector<std::uint32_t> superpoints;
+  /// Arcs inside a superpoint cost the plane's residual alone (exact, from moments, with the
+  /// sampled fits), not the best of the enabled types: a superpoint is grown as a nearly
+  /// planar patch, its inside order only shapes the tree below the patch, and those merges
+  /// are most of the N - 1. Only when the plane is an enabled type.
+  bool planes_inside_superpoints = false;
   /// The input's bounding-box diagonal, for ClusterTree::relativeRms(); 0: computed here.
   double bbox_diagonal = 0;
   /// Re-key the arcs of a new node lazily: each is queued with a lower bound of its cost

@@ -36,6 +36,11 @@ struct InlierTestOptions
   /// better. segment_cost: the nats charged per segment.
   bool use_description_length = true;
   double segment_cost = 20.0;
+  /// cutByInlierTest: below a failing node whose smaller child holds less than this fraction
+  /// of it, the chain of larger children (a spine: one surface with small pieces merged into
+  /// it one after another) is searched by galloping and bisection instead of one node at a
+  /// time. 0: every node top-down.
+  double spine_fraction = 0.05;
 };
 
 struct DescriptionLengthOptions;
@@ -65,7 +70,9 @@ namespace hps {
 
 /// The cut of the largest nodes the inlier test explains, top-down from the root (children
 /// of a node that fails are tried in turn); the nodes of one level are tested in parallel.
-/// Sorted by node id.
+/// On a spine (InlierTestOptions::spine_fraction) the first explained node is found in
+/// O(log length) tests, taking the test to be monotone along it (a part of an explained set
+/// is explained); the small pieces along the spine are tried as usual. Sorted by node id.
 std::vector<NodeId>
 cutByInlierTest(const ClusterTree& tree, const PointData& data,
                 const InlierTestOptions& options, int threads = 0);

@@ -65,6 +65,9 @@ struct SegmentationParameters
   double superpoint_radius = 3.0;
   double superpoint_normal_step = 12.0;
   std::size_t superpoint_size = 64;
+  /// Arcs inside a superpoint cost the plane's residual alone
+  /// (ClusteringOptions::planes_inside_superpoints).
+  bool superpoint_planes = false;
 
   // The cut (section 3.2).
   CutMethod cut = CutMethod::InlierTest;
@@ -79,6 +82,9 @@ struct SegmentationParameters
   double inlier_fraction = 0.99;
   double max_normal_angle = 25.0;
   double normal_fraction = 0.9;
+  /// Search spines of the tree by bisection in the inlier-test cut
+  /// (InlierTestOptions::spine_fraction); false: every node top-down.
+  bool spine_search = true;
   double noise_level = 0;
   /// Join adjacent segments whose union passes the inlier test.
   bool merge_neighbours = true;
