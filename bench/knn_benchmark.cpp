@@ -7,6 +7,7 @@
 //   hps_bench_knn [--points 1000000] [--model stepped_shaft] [--k 20] [--threads 2]
 //                 [--runs 3] [--csv FILE]
 #include <pcl_hierarchical_seg/core/neighbour_graph.h>
+#include <pcl_hierarchical_seg/core/spatial_order.h>
 #include <pcl_hierarchical_seg/generator/generator.h>
 #include <pcl_hierarchical_seg/neighbour_search.h>
 
@@ -77,42 +78,14 @@ parse(int argc, char** argv)
   return a;
 }
 
-/// The 63-bit Morton code of a point quantised to 2^21 cells per axis of the bounding box.
-std::uint64_t
-mortonCode(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, double cell)
-{
-  const auto spread = [](std::uint64_t v) {
-    v &= 0x1fffff;
-    v = (v | v << 32) & 0x1f00000000ffffULL;
-    v = (v | v << 16) & 0x1f0000ff0000ffULL;
-    v = (v | v << 8) & 0x100f00f00f00f00fULL;
-    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-    v = (v | v << 2) & 0x1249249249249249ULL;
-    return v;
-  };
-  const auto q = [&](int axis) {
-    return static_cast<std::uint64_t>(std::max(0.0, (p[axis] - lo[axis]) / cell));
-  };
-  return spread(q(0)) | spread(q(1)) << 1 | spread(q(2)) << 2;
-}
-
 /// The positions sorted by Morton code.
 std::vector<Eigen::Vector3d>
 mortonSorted(const std::vector<Eigen::Vector3d>& positions)
 {
-  Eigen::Vector3d lo = positions[0], hi = positions[0];
-  for (const Eigen::Vector3d& p : positions) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const double cell = std::max((hi - lo).maxCoeff(), 1e-300) / double((1 << 21) - 1);
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    keys[i] = { mortonCode(positions[i], lo, cell), static_cast<std::uint32_t>(i) };
-  std::sort(keys.begin(), keys.end());
-  std::vector<Eigen::Vector3d> sorted(positions.size());
-  for (std::size_t i = 0; i < keys.size(); ++i)
-    sorted[i] = positions[keys[i].second];
+  std::vector<Eigen::Vector3d> sorted;
+  sorted.reserve(positions.size());
+  for (const hps::PointIndex i : hps::mortonOrder(positions))
+    sorted.push_back(positions[i]);
   return sorted;
 }
 

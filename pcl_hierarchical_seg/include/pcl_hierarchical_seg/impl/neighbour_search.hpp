@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pcl_hierarchical_seg/core/spatial_order.h>
 #include <pcl_hierarchical_seg/neighbour_search.h>
 
 #include <pcl/common/point_tests.h>
@@ -60,6 +61,13 @@ hps::computeKnnTable(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& i
   const auto position = [&cloud](pcl::index_t idx) {
     return Eigen::Vector3d(cloud[idx].x, cloud[idx].y, cloud[idx].z);
   };
+  // Rows are searched in Z-order: consecutive queries then walk the same branches of the
+  // tree and the same points, which stay in cache (measured: bench/knn_benchmark.cpp).
+  std::vector<Eigen::Vector3d> row_positions(n);
+  for (std::size_t i = 0; i < n; ++i)
+    row_positions[i] = position(indices[i]);
+  const std::vector<PointIndex> query_order = mortonOrder(row_positions);
+  std::vector<Eigen::Vector3d>().swap(row_positions);
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
   std::exception_ptr failure;
 #pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads())
@@ -69,7 +77,7 @@ hps::computeKnnTable(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& i
     std::vector<KnnCandidate> candidates;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
-      const std::size_t i = static_cast<std::size_t>(ii);
+      const std::size_t i = query_order[static_cast<std::size_t>(ii)];
       try {
         const PointT& query = cloud[indices[i]];
         const Eigen::Vector3d q = position(indices[i]);
