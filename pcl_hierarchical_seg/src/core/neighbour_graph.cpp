@@ -6,10 +6,9 @@
 #include <boost/geometry/index/rtree.hpp>
 #include <boost/graph/connected_components.hpp>
 #include <boost/graph/graph_traits.hpp>
-#include <boost/graph/kruskal_min_spanning_tree.hpp>
 #include <boost/iterator/counting_iterator.hpp>
 #include <boost/iterator/iterator_facade.hpp>
-#include <boost/property_map/function_property_map.hpp>
+#include <boost/pending/disjoint_sets.hpp>
 #include <boost/property_map/property_map.hpp>
 
 #include <algorithm>
@@ -18,6 +17,7 @@
 #include <omp.h>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace hps {
 
@@ -498,21 +498,37 @@ minimumSpanningForest(const NeighbourGraph& graph, const std::vector<double>& ar
   if (n == 0)
     return forest;
   forest.reserve(n - 1);
+  // Kruskal's rule with the edges sorted once (by weight, then by their ends: the same input
+  // gives the same forest) and Boost's disjoint sets. Boost.Graph's
+  // kruskal_minimum_spanning_tree keeps every edge in a binary heap instead, which is what
+  // made the normal orientation cost 7.6 s at 1M points (docs/SPEED.md).
+  struct WeightedEdge
+  {
+    double weight;
+    PointIndex source, target;
+  };
+  std::vector<WeightedEdge> sorted;
+  sorted.reserve(graph.arcCount() / 2);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t a = graph.offsets[i]; a < graph.offsets[i + 1]; ++a)
+      if (graph.targets[a] > i)
+        sorted.push_back({ arc_weights[a], static_cast<PointIndex>(i), graph.targets[a] });
+  std::sort(sorted.begin(), sorted.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
+    return std::tie(x.weight, x.source, x.target) < std::tie(y.weight, y.source, y.target);
+  });
   std::vector<std::size_t> rank(n), parent(n);
-  const boost::identity_property_map index;
-  const auto weight = boost::make_function_property_map<graph_adaptor::Edge>(
-      [&arc_weights](const graph_adaptor::Edge& e) { return arc_weights[e.arc]; });
-  std::vector<graph_adaptor::Edge> tree_edges;
-  tree_edges.reserve(n - 1);
-  boost::kruskal_minimum_spanning_tree(
-      graph, std::back_inserter(tree_edges),
-      boost::weight_map(weight)
-          .vertex_index_map(index)
-          .rank_map(boost::make_iterator_property_map(rank.begin(), index))
-          .predecessor_map(boost::make_iterator_property_map(parent.begin(), index)));
-  for (const graph_adaptor::Edge& e : tree_edges)
-    forest.emplace_back(static_cast<PointIndex>(std::min(e.source, e.target)),
-                        static_cast<PointIndex>(std::max(e.source, e.target)));
+  boost::disjoint_sets<std::size_t*, std::size_t*> sets(rank.data(), parent.data());
+  for (std::size_t v = 0; v < n; ++v)
+    sets.make_set(v);
+  for (const WeightedEdge& e : sorted) {
+    const std::size_t a = sets.find_set(e.source), b = sets.find_set(e.target);
+    if (a == b)
+      continue;
+    sets.link(a, b);
+    forest.emplace_back(e.source, e.target);
+    if (forest.size() + 1 == n)
+      break; // a spanning tree: nothing more can join
+  }
   return forest;
 }
 

@@ -197,8 +197,8 @@ symmetricKnnGraph(const KnnTable& table, std::size_t k_graph);
 std::size_t
 connectedComponents(const NeighbourGraph& graph, std::vector<PointIndex>& component);
 
-/// A minimum spanning forest of a symmetric weighted graph (Boost.Graph
-/// kruskal_minimum_spanning_tree): one tree per connected component.
+/// A minimum spanning forest of a symmetric weighted graph (Kruskal: edges sorted by weight,
+/// ties by their ends; Boost's disjoint sets): one tree per connected component.
 /// \param graph the graph (N vertices).
 /// \param arc_weights arcCount() weights; the weight of i -> j must equal that of j -> i (only
 ///        the arc with i < j is read). Finite.
