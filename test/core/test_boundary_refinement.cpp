@@ -52,7 +52,13 @@ TEST(BoundaryRefinement, StraightensAJaggedBoundary)
       ++wrong_before;
     }
   ASSERT_GT(wrong_before, 50u);
+  std::vector<std::uint32_t> strided = labels;
   const hps::BoundaryRefinementResult result = hps::refineBoundaries(r.data, graph, labels, {});
+  // Fitting each side on an even stride of 64 of its ~800 points moves the same points.
+  hps::BoundaryRefinementOptions few;
+  few.max_fit_points = 64;
+  hps::refineBoundaries(r.data, graph, strided, few);
+  EXPECT_EQ(strided, labels);
   std::size_t wrong_after = 0;
   for (std::size_t p = 0; p < labels.size(); ++p)
     wrong_after += labels[p] != r.truth[p] && std::abs(r.data.positions[p].y()) > 1e-9;

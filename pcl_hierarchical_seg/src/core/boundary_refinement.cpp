@@ -63,8 +63,11 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
         primitive[l].reset();
         if (members[l].empty() || (dissolve && l < dissolve->size() && (*dissolve)[l]))
           continue;
-        const PrimitiveFit fit = fitSegment(
-            PointSubset::of(data, members[l].data(), members[l].size()), options.fit);
+        const std::vector<PointIndex> strided =
+            evenStride(members[l].data(), members[l].size(), options.max_fit_points);
+        const std::vector<PointIndex>& fitted = strided.empty() ? members[l] : strided;
+        const PrimitiveFit fit =
+            fitSegment(PointSubset::of(data, fitted.data(), fitted.size()), options.fit);
         if (fit.ok())
           primitive[l] = fit.primitive;
       }

@@ -61,15 +61,9 @@ testInliers(const PointData& data, const PointIndex* points, std::size_t count,
     return r;
   }
   const PointSubset all = PointSubset::of(data, points, count);
-  std::vector<PointIndex> strided;
-  PointSubset fit_points = all;
-  if (count > options.fit_points) {
-    strided.reserve(options.fit_points + 1);
-    const double step = static_cast<double>(count) / static_cast<double>(options.fit_points);
-    for (std::size_t i = 0; i < options.fit_points; ++i)
-      strided.push_back(points[static_cast<std::size_t>(i * step)]);
-    fit_points = all.withIndices(strided.data(), strided.size());
-  }
+  const std::vector<PointIndex> strided = evenStride(points, count, options.fit_points);
+  const PointSubset fit_points =
+      strided.empty() ? all : all.withIndices(strided.data(), strided.size());
   // First the closed-form fit (fast); only a set it fails to explain gets the geometric
   // polish and a second look, since the closed forms take their axes from noisy normals.
   SegmentFitOptions quick = options.fit;

@@ -40,6 +40,10 @@ struct BoundaryRefinementOptions
   /// any noise or sampling step (1e-9 and 1e-8 measured alike on the generator's parts).
   /// 0: any margin.
   double tie_distance = 1e-9;
+  /// A cluster's primitive is fitted on an even stride (in place order) of at most this many
+  /// of its points: a fit on 20,000 points is as exact as the distances it is used for need,
+  /// and the rounds otherwise refit million-point faces in full four times. 0: every point.
+  std::size_t max_fit_points = 20000;
 };
 
 struct BoundaryRefinementResult

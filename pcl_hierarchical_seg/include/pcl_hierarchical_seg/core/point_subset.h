@@ -119,4 +119,19 @@ struct PointSubset
   }
 };
 
+/// At most `count` of the `size` indices at `points`, evenly spaced (a stride sample for a
+/// fit); empty when `count` is 0 or all of them would be taken.
+inline std::vector<PointIndex>
+evenStride(const PointIndex* points, std::size_t size, std::size_t count)
+{
+  std::vector<PointIndex> out;
+  if (count == 0 || size <= count)
+    return out;
+  out.reserve(count);
+  const double step = static_cast<double>(size) / static_cast<double>(count);
+  for (std::size_t i = 0; i < count; ++i)
+    out.push_back(points[static_cast<std::size_t>(static_cast<double>(i) * step)]);
+  return out;
+}
+
 } // namespace hps
