@@ -133,7 +133,8 @@ public:
     const std::size_t nodes = 2 * n_ - 1;
     if (sampled_) {
       samples_.resize(nodes);
-      moments_.resize(nodes);
+      moments_.resize(n_);
+      slot_.assign(nodes, 0);
     } else {
       members_.resize(nodes);
     }
@@ -153,6 +154,7 @@ public:
       const double w = data.weights.empty() ? 1.0 : data.weights[i];
       if (sampled_) {
         samples_[i] = { static_cast<PointIndex>(i) };
+        slot_[i] = static_cast<PointIndex>(i);
         moments_[i] = PlaneMoments::ofPoint(data.positions[i], w,
                                             data.normals.empty() ? Eigen::Vector3d::Zero()
                                                                  : data.normals[i]);
@@ -315,7 +317,7 @@ private:
     permute(alive_, n_);
     if (sampled_) {
       permute(samples_, n_);
-      permute(moments_, n_);
+      permute(slot_, n_);
     } else {
       permute(members_, n_);
     }
@@ -430,7 +432,7 @@ private:
     if (sampled_) {
       // The plane is exact from moments; the other types are fitted on the sample.
       if (types & maskOf(PrimitiveType::Plane)) {
-        plane_cost = moments_[a].merged(moments_[b]).planeResidual(options_.normal_weight);
+        plane_cost = momentsOf(a).merged(momentsOf(b)).planeResidual(options_.normal_weight);
         types &= static_cast<PrimitiveMask>(~maskOf(PrimitiveType::Plane));
       }
       if (types == 0) {
@@ -505,6 +507,12 @@ private:
     }
   }
 
+  const PlaneMoments&
+  momentsOf(NodeId node) const
+  {
+    return moments_[slot_[node]];
+  }
+
   /// The union's primitive for the tree, fitted on all points or on the sample.
   PrimitiveFit
   nodeFit(NodeId self, PrimitiveType type) const
@@ -518,8 +526,8 @@ private:
             hint += data_.normals[p];
         PrimitiveFit fit;
         fit.status = FitStatus::Ok;
-        fit.primitive = moments_[self].plane(hint);
-        fit.residual = moments_[self].planeResidual();
+        fit.primitive = momentsOf(self).plane(hint);
+        fit.residual = momentsOf(self).planeResidual();
         return fit;
       }
       return fitWithResidual(type, PointSubset::of(data_, s.data(), s.size()));
@@ -553,8 +561,11 @@ private:
     if (sampled_) {
       mergeSamples(samples_[arc.low], samples_[arc.high], rank_, capacity_, samples_[self]);
       const bool low_first = anchor_[arc.low] <= anchor_[arc.high];
-      moments_[self] = low_first ? moments_[arc.low].merged(moments_[arc.high])
-                                 : moments_[arc.high].merged(moments_[arc.low]);
+      const PlaneMoments merged = low_first ? momentsOf(arc.low).merged(momentsOf(arc.high))
+                                            : momentsOf(arc.high).merged(momentsOf(arc.low));
+      // Both children die: the new node keeps one of their slots.
+      slot_[self] = slot_[arc.low];
+      moments_[slot_[self]] = merged;
       for (NodeId dead : { arc.low, arc.high })
         std::vector<PointIndex>().swap(samples_[dead]);
     } else {
@@ -650,7 +661,10 @@ private:
   double floor2_ = 0;
   std::vector<std::vector<PointIndex>> members_; ///< every point (exact fits)
   std::vector<std::vector<PointIndex>> samples_; ///< bottom-k samples (sampled fits)
-  std::vector<PlaneMoments> moments_;            ///< sampled fits: the exact plane
+  /// Sampled fits: the exact plane's moments of the live clusters, N slots (200 bytes each)
+  /// rather than one per node; slot_ says where each node's are.
+  std::vector<PlaneMoments> moments_;
+  std::vector<PointIndex> slot_;
   std::vector<std::size_t> count_;
   std::vector<double> weight_;
   std::vector<double> own_cost_;            ///< each node's merge cost
