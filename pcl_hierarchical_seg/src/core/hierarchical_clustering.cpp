@@ -132,15 +132,15 @@ public:
   {
     const std::size_t nodes = 2 * n_ - 1;
     if (sampled_) {
-      samples_.resize(nodes);
+      samples_.resize(n_);
       moments_.resize(n_);
-      slot_.assign(nodes, 0);
     } else {
       members_.resize(nodes);
     }
+    slot_.assign(nodes, 0);
     count_.assign(nodes, 0);
     weight_.assign(nodes, 0);
-    normal_sum_.assign(nodes, Eigen::Vector3d::Zero());
+    normal_sum_.assign(n_, Eigen::Vector3d::Zero());
     anchor_ = placeKeys(data.positions);
     anchor_.resize(nodes, 0);
     rank_.resize(n_);
@@ -152,9 +152,9 @@ public:
     alive_.assign(nodes, 0);
     for (std::size_t i = 0; i < n_; ++i) {
       const double w = data.weights.empty() ? 1.0 : data.weights[i];
+      slot_[i] = static_cast<PointIndex>(i);
       if (sampled_) {
         samples_[i] = { static_cast<PointIndex>(i) };
-        slot_[i] = static_cast<PointIndex>(i);
         moments_[i] = PlaneMoments::ofPoint(data.positions[i], w,
                                             data.normals.empty() ? Eigen::Vector3d::Zero()
                                                                  : data.normals[i]);
@@ -312,15 +312,11 @@ private:
     permute(weight_, n_);
     permute(own_cost_, n_);
     permute(inner_cost_, n_);
-    permute(normal_sum_, n_);
     permute(anchor_, n_);
     permute(alive_, n_);
-    if (sampled_) {
-      permute(samples_, n_);
-      permute(slot_, n_);
-    } else {
+    permute(slot_, n_);
+    if (!sampled_)
       permute(members_, n_);
-    }
   }
 
   /// The second phase's graph: an arc between two groups' clusters wherever U has an arc
@@ -442,7 +438,7 @@ private:
         c.cost = plane_cost <= floor2_ * union_weight ? 0.0 : plane_cost;
         return c;
       }
-      mergeSamples(samples_[a], samples_[b], rank_, capacity_, buffer);
+      mergeSamples(samples_[slot_[a]], samples_[slot_[b]], rank_, capacity_, buffer);
     } else {
       buffer.clear();
       buffer.insert(buffer.end(), members_[a].begin(), members_[a].end());
@@ -487,10 +483,11 @@ private:
   float
   bend(NodeId a, NodeId b) const
   {
-    const double la = normal_sum_[a].norm(), lb = normal_sum_[b].norm();
+    const Eigen::Vector3d &na = normal_sum_[slot_[a]], &nb = normal_sum_[slot_[b]];
+    const double la = na.norm(), lb = nb.norm();
     if (!(la > 0) || !(lb > 0))
       return 1.0f;
-    const double d = 1.0 - normal_sum_[a].dot(normal_sum_[b]) / (la * lb);
+    const double d = 1.0 - na.dot(nb) / (la * lb);
     return static_cast<float>(std::round(std::max(0.0, d) * 1e3) * 1e-3);
   }
 
@@ -518,7 +515,7 @@ private:
   nodeFit(NodeId self, PrimitiveType type) const
   {
     if (sampled_) {
-      const std::vector<PointIndex>& s = samples_[self];
+      const std::vector<PointIndex>& s = samples_[slot_[self]];
       if (type == PrimitiveType::Plane) {
         Eigen::Vector3d hint = Eigen::Vector3d::Zero();
         if (!data_.normals.empty())
@@ -554,20 +551,21 @@ private:
     weight_[self] = weight_[arc.low] + weight_[arc.high];
     own_cost_[self] = arc.cost;
     inner_cost_[self] = std::max({ arc.cost, inner_cost_[arc.low], inner_cost_[arc.high] });
-    normal_sum_[self] = normal_sum_[arc.low] + normal_sum_[arc.high];
     anchor_[self] = std::min(anchor_[arc.low], anchor_[arc.high]);
     record.weight_sum = weight_[self];
 
+    // Both children die: the new node keeps the slot of one for its statistics.
+    const PointIndex keep = slot_[arc.low], gone = slot_[arc.high];
+    slot_[self] = keep;
+    normal_sum_[keep] += normal_sum_[gone];
     if (sampled_) {
-      mergeSamples(samples_[arc.low], samples_[arc.high], rank_, capacity_, samples_[self]);
+      std::vector<PointIndex> sample;
+      mergeSamples(samples_[keep], samples_[gone], rank_, capacity_, sample);
+      samples_[keep] = std::move(sample);
+      std::vector<PointIndex>().swap(samples_[gone]);
       const bool low_first = anchor_[arc.low] <= anchor_[arc.high];
-      const PlaneMoments merged = low_first ? momentsOf(arc.low).merged(momentsOf(arc.high))
-                                            : momentsOf(arc.high).merged(momentsOf(arc.low));
-      // Both children die: the new node keeps one of their slots.
-      slot_[self] = slot_[arc.low];
-      moments_[slot_[self]] = merged;
-      for (NodeId dead : { arc.low, arc.high })
-        std::vector<PointIndex>().swap(samples_[dead]);
+      moments_[keep] = low_first ? moments_[keep].merged(moments_[gone])
+                                 : moments_[gone].merged(moments_[keep]);
     } else {
       // Members: the larger list absorbs the smaller (each point is copied O(log N) times).
       NodeId big = arc.low, small = arc.high;
@@ -660,16 +658,17 @@ private:
   int threads_ = 1;
   double floor2_ = 0;
   std::vector<std::vector<PointIndex>> members_; ///< every point (exact fits)
-  std::vector<std::vector<PointIndex>> samples_; ///< bottom-k samples (sampled fits)
-  /// Sampled fits: the exact plane's moments of the live clusters, N slots (200 bytes each)
-  /// rather than one per node; slot_ says where each node's are.
+  std::vector<std::vector<PointIndex>> samples_; ///< bottom-k samples (sampled fits), by slot
+  /// Statistics only live clusters need are kept in N slots rather than one per node of the
+  /// tree (moments are 200 bytes): a new node takes a dead child's slot; slot_ says where
+  /// each node's are. Sampled fits: the exact plane's moments.
   std::vector<PlaneMoments> moments_;
   std::vector<PointIndex> slot_;
   std::vector<std::size_t> count_;
   std::vector<double> weight_;
   std::vector<double> own_cost_;            ///< each node's merge cost
   std::vector<double> inner_cost_;          ///< the largest merge cost in each node's subtree
-  std::vector<Eigen::Vector3d> normal_sum_; ///< sum of w n over each node's points
+  std::vector<Eigen::Vector3d> normal_sum_; ///< sum of w n over each cluster's points, by slot
   std::vector<std::uint64_t> anchor_;       ///< each node's least place key (placeKeys)
   std::vector<std::uint64_t> rank_;         ///< each point's sample rank
   Groups groups_;                           ///< the first phase's groups (superpoint pieces)
