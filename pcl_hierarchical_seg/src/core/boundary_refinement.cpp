@@ -30,10 +30,7 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
   const std::size_t n = labels.size();
   if (n == 0 || graph.size() != n)
     return result;
-  std::uint32_t label_count = 0;
-  for (std::uint32_t l : labels)
-    if (l != kUnlabelled)
-      label_count = std::max(label_count, l + 1);
+  const std::uint32_t label_count = labelCount(labels);
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 
   // Sweeps visit points in the order of their place (cluster_statistics.h), not of their

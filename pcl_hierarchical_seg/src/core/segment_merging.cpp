@@ -8,18 +8,6 @@
 
 namespace hps {
 
-namespace {
-std::uint32_t
-labelCount(const std::vector<std::uint32_t>& labels)
-{
-  std::uint32_t count = 0;
-  for (std::uint32_t l : labels)
-    if (l != kUnlabelled)
-      count = std::max(count, l + 1);
-  return count;
-}
-} // namespace
-
 std::size_t
 mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,

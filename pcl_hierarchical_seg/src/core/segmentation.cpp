@@ -96,15 +96,22 @@ fitSegment(const PointSubset& points, const SegmentFitOptions& options)
   return fit;
 }
 
+std::uint32_t
+labelCount(const std::vector<std::uint32_t>& labels)
+{
+  std::uint32_t count = 0;
+  for (const std::uint32_t l : labels)
+    if (l != kUnlabelled)
+      count = std::max(count, l + 1);
+  return count;
+}
+
 Segmentation
 makeSegmentation(const PointData& data, const std::vector<std::uint32_t>& labels,
                  const SegmentFitOptions& options, double bbox_diagonal,
                  const std::vector<NodeId>& node_of_label, int threads)
 {
-  std::uint32_t label_count = 0;
-  for (std::uint32_t l : labels)
-    if (l != kUnlabelled)
-      label_count = std::max(label_count, l + 1);
+  const std::uint32_t label_count = labelCount(labels);
   std::vector<std::vector<PointIndex>> groups(label_count);
   for (std::size_t p = 0; p < labels.size(); ++p)
     if (labels[p] != kUnlabelled)

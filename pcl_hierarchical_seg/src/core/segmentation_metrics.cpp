@@ -2,7 +2,6 @@
 #include <pcl_hierarchical_seg/core/segmentation.h>
 #include <pcl_hierarchical_seg/core/segmentation_metrics.h>
 
-#include <algorithm>
 #include <unordered_map>
 
 namespace hps {
@@ -99,11 +98,7 @@ labellingAgreement(const std::vector<std::uint32_t>& reference,
                    const std::vector<std::uint32_t>& other)
 {
   auto segments = [](const std::vector<std::uint32_t>& labels) {
-    std::uint32_t count = 0;
-    for (std::uint32_t l : labels)
-      if (l != kUnlabelled)
-        count = std::max(count, l + 1);
-    return segmentsFromLabels(labels, std::vector<PrimitiveType>(count));
+    return segmentsFromLabels(labels, std::vector<PrimitiveType>(labelCount(labels)));
   };
   return scoreSegmentation(segments(reference), segments(other), reference.size()).mean_iou;
 }

@@ -13,6 +13,10 @@ namespace hps {
 /// Label of a point that belongs to no segment (NaN input, or an outlier left out).
 constexpr std::uint32_t kUnlabelled = 0xFFFFFFFFu;
 
+/// One more than the largest label (kUnlabelled aside): the size of a per-label table.
+std::uint32_t
+labelCount(const std::vector<std::uint32_t>& labels);
+
 /// How a segment's primitive is chosen and fitted.
 struct SegmentFitOptions
 {
