@@ -22,16 +22,15 @@
 namespace hps {
 
 // ---------------------------------------------------------------------------------------
-// NeighbourGraph as a Boost.Graph undirected graph (IncidenceGraph, VertexListGraph,
-// EdgeListGraph) without copying it: an edge is an arc of the CSR; out_edges(v) are the arcs
-// of row v, edges() the arcs with source < target.
+// NeighbourGraph as a Boost.Graph undirected graph (IncidenceGraph, VertexListGraph) without
+// copying it, for connected_components: an edge is an arc of the CSR; out_edges(v) are the
+// arcs of row v.
 namespace graph_adaptor {
 
 struct Edge
 {
   std::size_t source;
   std::size_t target;
-  std::size_t arc; ///< index into NeighbourGraph::targets
   bool
   operator==(const Edge& o) const
   {
@@ -44,40 +43,22 @@ struct Edge
   }
 };
 
-/// Walks arcs [arc, end); in `upper_only` mode it also tracks the source row and skips the
-/// arcs i -> j with j < i, so that every undirected edge is listed once.
+/// Walks the arcs [arc, end) of one row.
 class ArcIterator
   : public boost::iterator_facade<ArcIterator, Edge, boost::forward_traversal_tag, Edge>
 {
 public:
   ArcIterator() = default;
-  ArcIterator(const NeighbourGraph* g, std::size_t vertex, std::size_t arc, bool upper_only) :
-    g_(g), vertex_(vertex), arc_(arc), upper_only_(upper_only)
-  {
-    settle();
-  }
+  ArcIterator(const NeighbourGraph* g, std::size_t vertex, std::size_t arc) :
+    g_(g), vertex_(vertex), arc_(arc)
+  {}
 
 private:
   friend class boost::iterator_core_access;
   void
-  settle()
-  {
-    if (!upper_only_)
-      return;
-    const std::size_t total = g_->arcCount();
-    while (arc_ < total) {
-      while (arc_ >= g_->offsets[vertex_ + 1])
-        ++vertex_;
-      if (g_->targets[arc_] > vertex_)
-        break;
-      ++arc_;
-    }
-  }
-  void
   increment()
   {
     ++arc_;
-    settle();
   }
   bool
   equal(const ArcIterator& o) const
@@ -87,13 +68,12 @@ private:
   Edge
   dereference() const
   {
-    return { vertex_, g_->targets[arc_], arc_ };
+    return { vertex_, g_->targets[arc_] };
   }
 
   const NeighbourGraph* g_ = nullptr;
   std::size_t vertex_ = 0;
   std::size_t arc_ = 0;
-  bool upper_only_ = false;
 };
 
 } // namespace graph_adaptor
@@ -107,15 +87,13 @@ struct graph_traits<hps::NeighbourGraph>
   using edge_descriptor = hps::graph_adaptor::Edge;
   using directed_category = undirected_tag;
   using edge_parallel_category = disallow_parallel_edge_tag;
-  struct traversal_category : incidence_graph_tag, vertex_list_graph_tag, edge_list_graph_tag
+  struct traversal_category : incidence_graph_tag, vertex_list_graph_tag
   {
   };
   using out_edge_iterator = hps::graph_adaptor::ArcIterator;
-  using edge_iterator = hps::graph_adaptor::ArcIterator;
   using vertex_iterator = counting_iterator<std::size_t>;
   using degree_size_type = std::size_t;
   using vertices_size_type = std::size_t;
-  using edges_size_type = std::size_t;
   using in_edge_iterator = void;
   using adjacency_iterator = void;
   static vertex_descriptor
@@ -133,7 +111,7 @@ using GraphTraits = boost::graph_traits<NeighbourGraph>;
 inline std::pair<GraphTraits::out_edge_iterator, GraphTraits::out_edge_iterator>
 out_edges(std::size_t v, const NeighbourGraph& g)
 {
-  return { { &g, v, g.offsets[v], false }, { &g, v, g.offsets[v + 1], false } };
+  return { { &g, v, g.offsets[v] }, { &g, v, g.offsets[v + 1] } };
 }
 inline std::size_t
 out_degree(std::size_t v, const NeighbourGraph& g)
@@ -159,16 +137,6 @@ inline std::size_t
 num_vertices(const NeighbourGraph& g)
 {
   return g.size();
-}
-inline std::pair<GraphTraits::edge_iterator, GraphTraits::edge_iterator>
-edges(const NeighbourGraph& g)
-{
-  return { { &g, 0, 0, true }, { &g, 0, g.arcCount(), false } };
-}
-inline std::size_t
-num_edges(const NeighbourGraph& g)
-{
-  return g.arcCount() / 2;
 }
 
 // ---------------------------------------------------------------------------------------
