@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <omp.h>
 #include <queue>
 #include <stdexcept>
@@ -76,44 +75,31 @@ struct Groups
 {
   std::vector<std::size_t> first; ///< group g holds points[first[g] .. first[g + 1])
   std::vector<PointIndex> points; ///< ascending within each group
-  std::vector<std::uint32_t> of;  ///< each point's group
+  std::vector<PointIndex> of;     ///< each point's group
 };
 
 Groups
 superpointGroups(const NeighbourGraph& graph, const std::vector<std::uint32_t>* superpoints)
 {
+  // The groups are the connected components of U's arcs inside one superpoint, numbered by
+  // their smallest point (connectedComponents()); without superpoints, single points.
   const std::size_t n = graph.size();
-  std::vector<PointIndex> owner(n);
-  std::iota(owner.begin(), owner.end(), 0);
-  auto find = [&](PointIndex x) {
-    while (owner[x] != x)
-      x = owner[x] = owner[owner[x]];
-    return x;
-  };
-  if (superpoints)
-    for (std::size_t i = 0; i < n; ++i)
-      for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
-        if ((*superpoints)[i] == (*superpoints)[*j]) {
-          const PointIndex a = find(static_cast<PointIndex>(i)), b = find(*j);
-          if (a != b)
-            owner[std::max(a, b)] = std::min(a, b); // the root is the least index
-        }
-  Groups g;
-  g.of.assign(n, 0);
-  std::vector<std::uint32_t> label(n, 0xFFFFFFFFu);
-  std::vector<std::size_t> size;
+  NeighbourGraph inside;
+  inside.offsets.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const PointIndex r = find(static_cast<PointIndex>(i));
-    if (label[r] == 0xFFFFFFFFu) {
-      label[r] = static_cast<std::uint32_t>(size.size());
-      size.push_back(0);
-    }
-    g.of[i] = label[r];
-    ++size[label[r]];
+    if (superpoints)
+      for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
+        if ((*superpoints)[i] == (*superpoints)[*j])
+          inside.targets.push_back(*j);
+    inside.offsets[i + 1] = inside.targets.size();
   }
-  g.first.assign(size.size() + 1, 0);
-  for (std::size_t k = 0; k < size.size(); ++k)
-    g.first[k + 1] = g.first[k] + size[k];
+  Groups g;
+  const std::size_t count = connectedComponents(inside, g.of);
+  g.first.assign(count + 1, 0);
+  for (const PointIndex c : g.of)
+    ++g.first[c + 1];
+  for (std::size_t k = 0; k < count; ++k)
+    g.first[k + 1] += g.first[k];
   g.points.resize(n);
   std::vector<std::size_t> fill(g.first.begin(), g.first.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
@@ -358,15 +344,15 @@ private:
       for (std::size_t k = 0; k < adjacency_[a].size(); ++k)
         if (adjacency_[a][k].node > a)
           arcs.emplace_back(a, k);
-    std::vector<ArcCost> costs(arcs.size());
     const bool eager = !options_.lazy_updates;
-#pragma omp parallel for schedule(dynamic, 64) num_threads(threads_) if (eager)
-    for (std::size_t k = 0; k < arcs.size(); ++k) {
-      const auto [a, at] = arcs[k];
-      const Neighbour& nb = adjacency_[a][at];
-      if (eager)
-        costs[k] = evaluate(nb.node, a, nb.tier,
+    std::vector<ArcCost> costs(arcs.size()); // lazy: only those of single points, all 0
+    if (eager) {
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads_)
+      for (std::size_t k = 0; k < arcs.size(); ++k) {
+        const auto [a, at] = arcs[k];
+        costs[k] = evaluate(adjacency_[a][at].node, a, adjacency_[a][at].tier,
                             scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+      }
     }
     for (std::size_t k = 0; k < arcs.size(); ++k) {
       const auto [a, at] = arcs[k];
@@ -418,44 +404,41 @@ private:
     ArcCost c;
     if (count_[a] + count_[b] < 3)
       return c; // nothing fits two points: perfectly explained
-    std::vector<PointIndex>& buffer = scratch.points;
-    double weight_scale = 1.0;
+    const double union_weight = weight_[a] + weight_[b];
     PrimitiveMask types = options_.primitives;
     if (tier == kSuperpointTier && options_.planes_inside_superpoints &&
         (types & maskOf(PrimitiveType::Plane)))
       types = maskOf(PrimitiveType::Plane);
+    // Sampled: the plane is exact from moments; the other types are fitted on the sample.
     double plane_cost = -1;
-    if (sampled_) {
-      // The plane is exact from moments; the other types are fitted on the sample.
-      if (types & maskOf(PrimitiveType::Plane)) {
-        plane_cost = momentsOf(a).merged(momentsOf(b)).planeResidual(options_.normal_weight);
-        types &= static_cast<PrimitiveMask>(~maskOf(PrimitiveType::Plane));
-      }
-      if (types == 0) {
-        const double union_weight = weight_[a] + weight_[b];
-        c.type = PrimitiveType::Plane;
-        c.has_fit = true;
-        c.cost = plane_cost <= floor2_ * union_weight ? 0.0 : plane_cost;
-        return c;
-      }
-      mergeSamples(samples_[slot_[a]], samples_[slot_[b]], rank_, capacity_, buffer);
-    } else {
-      buffer.clear();
-      buffer.insert(buffer.end(), members_[a].begin(), members_[a].end());
-      buffer.insert(buffer.end(), members_[b].begin(), members_[b].end());
+    if (sampled_ && (types & maskOf(PrimitiveType::Plane))) {
+      plane_cost = momentsOf(a).merged(momentsOf(b)).planeResidual(options_.normal_weight);
+      types &= static_cast<PrimitiveMask>(~maskOf(PrimitiveType::Plane));
     }
-    const PointSubset subset = PointSubset::of(data_, buffer.data(), buffer.size());
-    const double union_weight = weight_[a] + weight_[b];
-    if (sampled_ && buffer.size() < count_[a] + count_[b])
-      weight_scale = union_weight / weightSum(subset);
-    PrimitiveFits fits;
-    fitAllPrimitives(subset, types, fits);
-    if (options_.normal_weight > 0)
-      for (PrimitiveFit& f : fits)
-        if (f.ok())
-          f.residual += options_.normal_weight * weightedNormalResidual(f.primitive, subset);
-    int best = lowestResidual(fits);
-    double best_cost = best >= 0 ? fits[best].residual * weight_scale : 0;
+    int best = -1;
+    double best_cost = 0;
+    if (types != 0) {
+      std::vector<PointIndex>& buffer = scratch.points;
+      if (sampled_) {
+        mergeSamples(samples_[slot_[a]], samples_[slot_[b]], rank_, capacity_, buffer);
+      } else {
+        buffer.clear();
+        buffer.insert(buffer.end(), members_[a].begin(), members_[a].end());
+        buffer.insert(buffer.end(), members_[b].begin(), members_[b].end());
+      }
+      const PointSubset subset = PointSubset::of(data_, buffer.data(), buffer.size());
+      const double weight_scale = buffer.size() < count_[a] + count_[b]
+                                      ? union_weight / weightSum(subset)
+                                      : 1.0; // a sample stands for the union
+      PrimitiveFits fits;
+      fitAllPrimitives(subset, types, fits);
+      if (options_.normal_weight > 0)
+        for (PrimitiveFit& f : fits)
+          if (f.ok())
+            f.residual += options_.normal_weight * weightedNormalResidual(f.primitive, subset);
+      best = lowestResidual(fits);
+      best_cost = best >= 0 ? fits[best].residual * weight_scale : 0;
+    }
     if (plane_cost >= 0 && (best < 0 || plane_cost <= best_cost)) {
       best = static_cast<int>(PrimitiveType::Plane);
       best_cost = plane_cost;
