@@ -126,41 +126,29 @@ cutByInlierTest(const ClusterTree& tree, const PointData& data,
     std::vector<NodeId> spine = { n }; // spine[0] failed
     for (NodeId c = spineChild(n); c != kNoNode && !tree.isLeaf(c); c = spineChild(c))
       spine.push_back(c);
-    std::size_t first_ok = spine.size(); // index of the first explained spine node, if any
-    if (spine.size() > 2) {
-      std::size_t failed = 0, step = 1;
-      while (first_ok == spine.size()) {
-        const std::size_t at = std::min(failed + step, spine.size() - 1);
-        if (explained(spine[at]))
-          first_ok = at;
-        else if (at == spine.size() - 1)
-          break;
-        else
-          failed = at;
-        step *= 2;
-      }
-      while (first_ok < spine.size() && first_ok - failed > 1) {
-        const std::size_t mid = failed + (first_ok - failed) / 2;
-        if (explained(spine[mid]))
-          first_ok = mid;
-        else
-          failed = mid;
-      }
-    } else {
-      spine.resize(1);
+    // The first explained link: galloping from the top, then bisection between the last
+    // failure and the first success (spine.size() when every link tested fails).
+    std::size_t failed = 0, first_ok = spine.size();
+    for (std::size_t step = 1; first_ok == spine.size() && failed + 1 < spine.size();
+         step *= 2) {
+      const std::size_t at = std::min(failed + step, spine.size() - 1);
+      (explained(spine[at]) ? first_ok : failed) = at;
     }
-    const std::size_t failing = std::min(first_ok, spine.size());
-    // Every spine node above the explained one failed: its small child is tried next.
-    for (std::size_t j = 0; j + 1 < failing; ++j) {
+    while (first_ok < spine.size() && first_ok - failed > 1) {
+      const std::size_t mid = failed + (first_ok - failed) / 2;
+      (explained(spine[mid]) ? first_ok : failed) = mid;
+    }
+    // The links above the explained one failed: their small children are tried next; with
+    // none explained, the last link splits as a node that failed.
+    const std::size_t failing = first_ok < spine.size() ? first_ok : spine.size() - 1;
+    for (std::size_t j = 0; j < failing; ++j) {
       const auto kids = tree.children(spine[j]);
       next.push_back(kids[0] == spine[j + 1] ? kids[1] : kids[0]);
     }
     if (first_ok < spine.size()) {
-      const auto kids = tree.children(spine[first_ok - 1]);
-      next.push_back(kids[0] == spine[first_ok] ? kids[1] : kids[0]);
       found.push_back(spine[first_ok]);
     } else {
-      const auto kids = tree.children(spine[failing - 1]);
+      const auto kids = tree.children(spine.back());
       next.push_back(kids[0]);
       next.push_back(kids[1]);
     }

@@ -62,7 +62,8 @@ hps::computeKnnTable(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& i
     return Eigen::Vector3d(cloud[idx].x, cloud[idx].y, cloud[idx].z);
   };
   // Rows are searched in Z-order: consecutive queries then walk the same branches of the
-  // tree and the same points, which stay in cache (measured: bench/knn_benchmark.cpp).
+  // tree and the same points, which stay in cache (1M points, one thread: 8.6 -> 7.6 s,
+  // docs/SPEED.md).
   std::vector<Eigen::Vector3d> row_positions(n);
   for (std::size_t i = 0; i < n; ++i)
     row_positions[i] = position(indices[i]);
