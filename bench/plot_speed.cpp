@@ -175,13 +175,13 @@ format(const char* spec, double v)
 void
 printMarkdown(const std::vector<std::map<std::string, std::string>>& rows)
 {
-  const char* columns[] = { "points",        "mode",           "runs",
-                            "read_s",        "knn_s",          "normals_s",
-                            "orientation_s", "curvatures_s",   "clustering_s",
-                            "cut_s",         "refinement_s",   "fitting_s",
-                            "write_s",       "other_s",        "wall_s",
-                            "cpu_s",         "peak_rss_bytes", "bytes_per_point",
-                            "segments",      "status" };
+  const char* columns[] = { "points",          "mode",         "runs",
+                            "read_s",          "knn_s",        "normals_s",
+                            "orientation_s",   "curvatures_s", "primitive_normals_s",
+                            "clustering_s",    "cut_s",        "refinement_s",
+                            "fitting_s",       "write_s",      "other_s",
+                            "wall_s",          "cpu_s",        "peak_rss_bytes",
+                            "bytes_per_point", "segments",     "status" };
   std::printf("|");
   for (const char* c : columns)
     std::printf(" %s |", c);

@@ -48,7 +48,8 @@ using Clock = std::chrono::steady_clock;
 const char* const kCsvHeader =
     "model,noise,mode,points,threads,runs,status,read_s,knn_s,normals_s,orientation_s,"
     "curvatures_s,"
-    "weights_s,clustering_s,cut_s,refinement_s,fitting_s,write_s,other_s,wall_s,wall_min_s,"
+    "weights_s,primitive_normals_s,clustering_s,cut_s,refinement_s,fitting_s,write_s,other_s,"
+    "wall_s,wall_min_s,"
     "wall_max_s,cpu_s,peak_rss_bytes,bytes_per_point,segments,load_1min";
 
 std::size_t
@@ -416,11 +417,12 @@ csvRow(const Args& args, const std::string& mode, std::size_t points, std::vecto
   if (m.ok()) {
     const hps::StageTimings& t = m.stages;
     const double other = m.wall - m.read - m.write - t.total();
-    for (double s : { m.read, t.knn, t.normals, t.orientation, t.curvatures, t.weights,
-                      t.clustering, t.cut, t.refinement, t.fitting, m.write, other })
+    for (double s :
+         { m.read, t.knn, t.normals, t.orientation, t.curvatures, t.weights,
+           t.primitive_normals, t.clustering, t.cut, t.refinement, t.fitting, m.write, other })
       row << fixed(s) << ',';
   } else {
-    row << ",,,,,,,,,,,,";
+    row << ",,,,,,,,,,,,,";
   }
   row << fixed(m.wall) << ',' << fixed(wall_min) << ',' << fixed(wall_max) << ','
       << fixed(m.cpu) << ',' << m.peak_rss << ','
@@ -440,11 +442,11 @@ printRun(const std::string& mode, std::size_t points, std::size_t index, const R
               static_cast<double>(r.peak_rss) / 1048576.0,
               static_cast<double>(r.peak_rss) / static_cast<double>(points));
   if (r.ok())
-    std::printf("  read %.3f knn %.3f normals %.3f orient %.3f curv %.3f clustering %.3f "
-                "cut %.3f refine %.3f fit %.3f write %.3f  %zu segments",
+    std::printf("  read %.3f knn %.3f normals %.3f orient %.3f curv %.3f prim-normals %.3f "
+                "clustering %.3f cut %.3f refine %.3f fit %.3f write %.3f  %zu segments",
                 r.read, r.stages.knn, r.stages.normals, r.stages.orientation,
-                r.stages.curvatures, r.stages.clustering, r.stages.cut, r.stages.refinement,
-                r.stages.fitting, r.write, r.segments);
+                r.stages.curvatures, r.stages.primitive_normals, r.stages.clustering,
+                r.stages.cut, r.stages.refinement, r.stages.fitting, r.write, r.segments);
   std::printf("\n");
   std::fflush(stdout);
 }

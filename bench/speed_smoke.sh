@@ -13,7 +13,7 @@ trap 'rm -rf "$WORK"' EXIT
 "$BENCH" --sizes 10000 --runs 1 --warmup 0 --threads 2 --csv "$WORK/speed.csv" >"$WORK/log.txt" 2>&1 ||
   { cat "$WORK/log.txt"; echo "FAIL: hps_bench_speed exited non-zero"; exit 1; }
 
-expected="model,noise,mode,points,threads,runs,status,read_s,knn_s,normals_s,orientation_s,curvatures_s,weights_s,clustering_s,cut_s,refinement_s,fitting_s,write_s,other_s,wall_s,wall_min_s,wall_max_s,cpu_s,peak_rss_bytes,bytes_per_point,segments,load_1min"
+expected="model,noise,mode,points,threads,runs,status,read_s,knn_s,normals_s,orientation_s,curvatures_s,weights_s,primitive_normals_s,clustering_s,cut_s,refinement_s,fitting_s,write_s,other_s,wall_s,wall_min_s,wall_max_s,cpu_s,peak_rss_bytes,bytes_per_point,segments,load_1min"
 header=$(head -n1 "$WORK/speed.csv")
 [[ "$header" == "$expected" ]] || { echo "FAIL: header is '$header'"; exit 1; }
 [[ $(wc -l <"$WORK/speed.csv") -eq 2 ]] || { echo "FAIL: expected one row"; cat "$WORK/speed.csv"; exit 1; }
@@ -25,7 +25,7 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
   bad = ""
   if ($col["status"] != "ok") bad = bad " status=" $col["status"]
   if ($col["points"] != 10000) bad = bad " points=" $col["points"]
-  split("read_s knn_s normals_s orientation_s curvatures_s weights_s clustering_s cut_s refinement_s fitting_s write_s", stages, " ")
+  split("read_s knn_s normals_s orientation_s curvatures_s weights_s primitive_normals_s clustering_s cut_s refinement_s fitting_s write_s", stages, " ")
   sum = 0
   for (s in stages) {
     v = $col[stages[s]]

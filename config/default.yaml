@@ -10,6 +10,7 @@ k_normals: 20                  # neighbours for normals and curvatures (20 clean
 normal_weighting: gaussian_per_point  # uniform | gaussian_per_point | gaussian_global
 splat_weights: false           # weight points by splat area (uneven sampling, section 4)
 sharpen_normals: true          # keep normals from blurring across sharp edges
+primitive_normal_passes: 1     # provisional segmentations whose primitives give the normals (0: off)
 
 # Algorithm 1: the cluster tree.
 primitives: [plane, sphere, cylinder, cone, torus]  # types the clustering may use (or: all)

@@ -41,6 +41,8 @@ const Field kFields[] = {
     "PCA weights: uniform | gaussian_per_point | gaussian_global" },
   { "splat_weights", &P::splat_weights, "weight points by splat area (uneven sampling)" },
   { "sharpen_normals", &P::sharpen_normals, "keep normals from blurring across sharp edges" },
+  { "primitive_normal_passes", &P::primitive_normal_passes,
+    "provisional segmentations whose primitives give the normals (0: off)" },
   { "primitives", &P::primitives,
     "types the clustering may use: plane sphere cylinder cone "
     "torus" },

@@ -93,6 +93,7 @@ const Stage kStages[] = {
   { "orientation", &StageTimings::orientation },
   { "curvatures", &StageTimings::curvatures },
   { "weights", &StageTimings::weights },
+  { "primitive_normals", &StageTimings::primitive_normals },
   { "clustering", &StageTimings::clustering },
   { "cut", &StageTimings::cut },
   { "refinement", &StageTimings::refinement },

@@ -19,23 +19,46 @@ secondsSince(std::chrono::steady_clock::time_point start)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// The parameters computePointGeometry reads (threads do not change its result).
-bool
-sameGeometryParameters(const hps::SegmentationParameters& a,
-                       const hps::SegmentationParameters& b)
-{
-  return a.k_graph == b.k_graph && a.k_normals == b.k_normals &&
-         a.normal_weighting == b.normal_weighting && a.splat_weights == b.splat_weights &&
-         a.sharpen_normals == b.sharpen_normals;
-}
-
 /// The parameters clusterPoints reads.
 bool
 sameTreeParameters(const hps::SegmentationParameters& a, const hps::SegmentationParameters& b)
 {
   return a.primitives == b.primitives && a.cost_floor == b.cost_floor &&
          a.lazy_updates == b.lazy_updates && a.sample_size == b.sample_size &&
-         a.normal_length == b.normal_length;
+         a.normal_length == b.normal_length && a.superpoint_radius == b.superpoint_radius &&
+         a.superpoint_normal_step == b.superpoint_normal_step &&
+         a.superpoint_size == b.superpoint_size && a.superpoint_planes == b.superpoint_planes;
+}
+
+/// The parameters segmentTree reads for the inlier-test cut (the provisional segmentations
+/// of the primitive normals).
+bool
+sameInlierCutParameters(const hps::SegmentationParameters& a,
+                        const hps::SegmentationParameters& b)
+{
+  return a.distance_factor == b.distance_factor && a.distance_floor == b.distance_floor &&
+         a.inlier_fraction == b.inlier_fraction && a.max_normal_angle == b.max_normal_angle &&
+         a.normal_fraction == b.normal_fraction && a.spine_search == b.spine_search &&
+         a.noise_level == b.noise_level && a.merge_neighbours == b.merge_neighbours &&
+         a.refine_first_max_noise == b.refine_first_max_noise &&
+         a.segment_cost == b.segment_cost && a.min_segment_points == b.min_segment_points &&
+         a.refine == b.refine && a.refinement_rounds == b.refinement_rounds &&
+         a.geometric_polish == b.geometric_polish;
+}
+
+/// The parameters computePointGeometry reads (threads do not change its result): with
+/// primitive normals, also everything their provisional trees and cuts read.
+bool
+sameGeometryParameters(const hps::SegmentationParameters& a,
+                       const hps::SegmentationParameters& b)
+{
+  const bool same = a.k_graph == b.k_graph && a.k_normals == b.k_normals &&
+                    a.normal_weighting == b.normal_weighting &&
+                    a.splat_weights == b.splat_weights &&
+                    a.sharpen_normals == b.sharpen_normals &&
+                    a.primitive_normal_passes == b.primitive_normal_passes;
+  return same && (a.primitive_normal_passes == 0 ||
+                  (sameTreeParameters(a, b) && sameInlierCutParameters(a, b)));
 }
 
 void

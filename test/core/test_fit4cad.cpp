@@ -19,17 +19,17 @@ struct Floor
 // Floors a little below the values measured at default parameters with
 //   build/bench/hps_eval_fit4cad --clouds PC29,PC106,PC120,PC145
 // (docs/REAL_DATA.md records the commit). Measured mIoU / type accuracy:
-//   PC29  (a plane, a cylinder, 4 cones; 2500 points)   0.898 / 0.894
-//   PC106 (2 planes, 2 cylinders; 2500 points)          0.717 / 1.000
+//   PC29  (a plane, a cylinder, 4 cones; 2500 points)   0.940 / 1.000
+//   PC106 (2 planes, 2 cylinders; 2500 points)          0.853 / 1.000
 //   PC120 (6 planes; 1500 points)                       0.963 / 1.000
 //   PC145 (one torus; 1500 points)                      1.000 / 1.000
 // PC106 was 0.896 until the refinement's tie rule (a point on an edge goes to the lower
-// label, boundary_refinement.h), which made the segmentation exactly invariant to scale,
-// offset and order: one of its planes now splits in two. Small clouds swing like this with
-// any change of the order of merges or moves (docs/SEGMENTATION.md, "Stability").
+// label, boundary_refinement.h), 0.717 with it, 0.853 once the normals came from the
+// primitives (primitive_normals.h). Small clouds swing like this with any change of the
+// order of merges or moves (docs/SEGMENTATION.md, "Stability").
 const Floor kFloors[] = {
-  { "PC29", 0.87, 0.86 },
-  { "PC106", 0.69, 0.95 },
+  { "PC29", 0.91, 0.95 },
+  { "PC106", 0.82, 0.95 },
   { "PC120", 0.93, 0.95 },
   { "PC145", 0.95, 0.95 },
 };

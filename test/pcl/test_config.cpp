@@ -28,6 +28,7 @@ unusualParameters()
   p.normal_weighting = NormalWeighting::GaussianGlobal;
   p.splat_weights = !p.splat_weights;
   p.sharpen_normals = !p.sharpen_normals;
+  p.primitive_normal_passes = 2;
   p.primitives =
       hps::maskOf(hps::PrimitiveType::Plane) | hps::maskOf(hps::PrimitiveType::Torus);
   p.cost_floor = 3.3e-7;

@@ -398,7 +398,6 @@ TEST(HierarchicalPrimitiveSegmentation, ReCutReusesTheTree)
 
   seg.setCutMethod(hps::CutMethod::StopAtFirstViolation);
   seg.setEpsilon(0.02);
-  seg.setRefinementRounds(2);
   seg.extract(second);
   EXPECT_FALSE(second.empty());
   EXPECT_EQ(seg.getGeometryComputationCount(), 1u);
@@ -419,21 +418,39 @@ TEST(HierarchicalPrimitiveSegmentation, ReCutReusesTheTree)
   EXPECT_EQ(lists(second), lists(first));
   EXPECT_EQ(seg.getTreeBuildCount(), 1u);
 
+  // With normals from a provisional segmentation (the default), the refinement shapes the
+  // normals too: everything again. Without them, the refinement only re-cuts.
+  ASSERT_EQ(seg.getPrimitiveNormalPasses(), 1);
+  seg.setRefinementRounds(2);
+  seg.extract(second);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 2u);
+  EXPECT_EQ(seg.getTreeBuildCount(), 2u);
+  EXPECT_GT(seg.getTimings().primitive_normals, 0);
+  seg.setPrimitiveNormalPasses(0);
+  seg.extract(second);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 3u);
+  EXPECT_EQ(seg.getTreeBuildCount(), 3u);
+  EXPECT_EQ(seg.getTimings().primitive_normals, 0);
+  seg.setRefinementRounds(3);
+  seg.extract(second);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 3u);
+  EXPECT_EQ(seg.getTreeBuildCount(), 3u);
+
   // A clustering parameter rebuilds the tree only; a geometry parameter everything.
   seg.setPrimitiveTypes({ hps::PrimitiveType::Plane, hps::PrimitiveType::Cylinder });
   EXPECT_EQ(seg.getPrimitiveTypes(),
             hps::maskOf(hps::PrimitiveType::Plane) | hps::maskOf(hps::PrimitiveType::Cylinder));
   seg.extract(second);
-  EXPECT_EQ(seg.getGeometryComputationCount(), 1u);
-  EXPECT_EQ(seg.getTreeBuildCount(), 2u);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 3u);
+  EXPECT_EQ(seg.getTreeBuildCount(), 4u);
   seg.setNormalNeighbours(24);
   seg.extract(second);
-  EXPECT_EQ(seg.getGeometryComputationCount(), 2u);
-  EXPECT_EQ(seg.getTreeBuildCount(), 3u);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 4u);
+  EXPECT_EQ(seg.getTreeBuildCount(), 5u);
   // So does a new cloud, even the same object.
   seg.setInputCloud(cloud);
   seg.extract(second);
-  EXPECT_EQ(seg.getGeometryComputationCount(), 3u);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 5u);
 }
 
 TEST(HierarchicalPrimitiveSegmentation, RefusesBadInputWithoutCrashing)

@@ -68,7 +68,10 @@ TEST_P(Invariance, UnchangedByScaleOffsetAndOrder)
   // Exactly: round-off tipped the choice between two faces for points on a sharp edge in
   // Algorithm 2 (0.83 on stepped_shaft scaled) until a move had to be closer by more than
   // BoundaryRefinementOptions::tie_distance. Refining before the joins is not invariant
-  // (0.84) and is off by default for that reason (docs/DECISIONS.md D30).
+  // (0.84) and is off by default for that reason (docs/DECISIONS.md D30). With normals from
+  // the primitives, two more: a 31-point fragment's sphere (now too small to give normals)
+  // and the Levenberg-Marquardt Jacobian's round-off (now a larger difference step; 0.907
+  // on stepped_shaft scaled before either fix, docs/DECISIONS.md D38).
   EXPECT_EQ(labels(scaled), reference) << "scale 1000";
   EXPECT_EQ(labels(moved), reference) << "offset";
 

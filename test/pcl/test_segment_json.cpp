@@ -210,7 +210,8 @@ TEST(SegmentJson, DocumentLayout)
   EXPECT_EQ(j["parameters"]["cut"], "skip_violating_merges");
   EXPECT_EQ(j["parameters"]["primitives"].size(), 5u);
   EXPECT_DOUBLE_EQ(j["timings"]["total"].get<double>(), doc.timings.total());
-  EXPECT_EQ(j["timings"].size(), 10u);
+  EXPECT_EQ(j["timings"].size(), hps::namedStageTimes(doc.timings).size() + 1); // + total
+  EXPECT_TRUE(j["timings"].contains("primitive_normals"));
 }
 
 TEST(SegmentJson, DamagedDocuments)

@@ -37,9 +37,12 @@ namespace pcl {
 /// the cut or refinement parameters (epsilon, cut method, segment count, inlier test,
 /// refinement, min_segment_points) re-cuts the same tree without redoing the k-NN search,
 /// normals or Algorithm 1. setInputCloud, setIndices, setSearchMethod, setInputNormals and the
-/// geometry parameters (k_graph, k_normals, normal weighting, splat weights, sharpening)
-/// recompute everything; the clustering parameters (primitive types, cost floor, lazy
-/// updates, sample size, normal length) recompute the tree. Changing a cloud or an index
+/// geometry parameters (k_graph, k_normals, normal weighting, splat weights, sharpening,
+/// primitive normal passes) recompute everything; the clustering parameters (primitive
+/// types, cost floor, lazy updates, sample size, normal length, superpoints) recompute the
+/// tree. With primitive normals (the default) the clustering, inlier-test and refinement
+/// parameters shape the normals too, so they recompute everything; epsilon, the cut method
+/// and the segment count still re-cut the same tree. Changing a cloud or an index
 /// vector in place is not seen: call setInputCloud / setIndices again.
 ///
 /// Not thread-safe: one object per thread (each run uses getNumberOfThreads() threads).
@@ -196,6 +199,18 @@ public:
   getSplatWeighting() const
   {
     return params_.splat_weights;
+  }
+  /// Provisional segmentations whose primitives give the estimated normals before the tree
+  /// is built (hps::SegmentationParameters::primitive_normal_passes; default 1, 0: off).
+  void
+  setPrimitiveNormalPasses(int passes)
+  {
+    params_.primitive_normal_passes = passes;
+  }
+  int
+  getPrimitiveNormalPasses() const
+  {
+    return params_.primitive_normal_passes;
   }
   /// Algorithm 2 on the cut segments.
   void

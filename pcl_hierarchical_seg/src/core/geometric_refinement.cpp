@@ -180,9 +180,15 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
     for (std::size_t k = 0; k < rows.size(); ++k)
       r[k] = std::sqrt(points.weight(rows[k])) *
              at_current.signedDistance(points.position(rows[k]));
-    // Forward differences: the steps are tiny against the extent (lengths) or a radian.
+    // Forward differences with steps of 1e-5 of the extent (lengths) or of a radian. Smaller
+    // steps (1e-7 until the normals came from the primitives) leave round-off of about
+    // 1e-9 in the Jacobian, which differs with the input's scale and offset; on an
+    // ill-conditioned fit (a torus on a cylinder-like band) it grew to 1e-7 in the result
+    // and tipped a type choice (Models/Invariance: stepped_shaft scaled by 1000). The
+    // truncation error of the larger step is smooth in the input and only slows the
+    // convergence a little; the residual itself is always exact.
     for (int j = 0; j < dof; ++j) {
-      const double h = isAngle(type, j) ? 1e-7 : 1e-7 * extent;
+      const double h = isAngle(type, j) ? 1e-5 : 1e-5 * extent;
       Vector7d delta = Vector7d::Zero();
       delta(j) = h;
       const Primitive moved = applyUpdate(current, delta);
@@ -209,7 +215,9 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
         continue;
       }
       const double c = cost(candidate);
-      if (c < current_cost) {
+      // Only a gain well above round-off counts: a step that wins by a few ulps would be
+      // taken or refused on the input's scale and offset, and the trajectory with it.
+      if (c < current_cost * (1 - 1e-12)) {
         const double gain = (current_cost - c) / std::max(current_cost, 1e-300);
         current = candidate;
         current_cost = c;

@@ -2,6 +2,7 @@
 #include <pcl_hierarchical_seg/core/noise_estimation.h>
 #include <pcl_hierarchical_seg/core/normal_orientation.h>
 #include <pcl_hierarchical_seg/core/normal_sharpening.h>
+#include <pcl_hierarchical_seg/core/primitive_normals.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/core/splat_weights.h>
@@ -74,6 +75,9 @@ validateParameters(const SegmentationParameters& p)
     fail("noise_level must be >= 0");
   if (!(p.refine_first_max_noise >= 0))
     fail("refine_first_max_noise must be >= 0");
+  if (p.primitive_normal_passes < 0 || p.primitive_normal_passes > kMaxPrimitiveNormalPasses)
+    fail("primitive_normal_passes must be in [0, " + std::to_string(kMaxPrimitiveNormalPasses) +
+         "]");
 }
 
 PointGeometry
@@ -150,6 +154,28 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   if (params.splat_weights) // splat areas (section 4), mean 1, for uneven sampling
     g.data.weights = splatWeights(table, table.columnsFor(params.k_normals));
   t.weights += lap(clock);
+  if (!input_normals && params.primitive_normal_passes > 0) {
+    // The provisional segmentations are always the inlier-test cut with its joins: the
+    // epsilon and count cuts have no notion of noise, and the cut asked for reads the final
+    // tree, so every cut the user asks for gains from the same normals.
+    SegmentationParameters provisional = params;
+    provisional.cut = CutMethod::InlierTest;
+    for (int pass = 0; pass < params.primitive_normal_passes; ++pass) {
+      const ClusterTree tree = clusterPoints(g, provisional);
+      const Segmentation seg = segmentTree(tree, g, provisional);
+      // Three noise levels keep the points a face's primitive describes and leave those
+      // across a blurred edge or off the surface with their own normals; on clean data the
+      // noise level is near round-off, so a twentieth of the spacing (as for superpoints)
+      // keeps the choice from depending on it (scale and offset invariance). The noise and
+      // quadric residuals stay those of the estimated normals, so the inlier tests keep
+      // their scale. A segment of under 100 points is often a fragment whose fit is a
+      // guess (a 31-point sphere's centre moved by 2e-8 of the diagonal when the part was
+      // scaled by 1000, and the tree with it): its points keep their own normals.
+      adoptPrimitiveNormals(seg, g.data.positions, g.data.normals,
+                            std::max(3.0 * g.noise_level, 0.05 * g.spacing), 100);
+    }
+    t.primitive_normals += lap(clock);
+  }
   return g;
 }
 

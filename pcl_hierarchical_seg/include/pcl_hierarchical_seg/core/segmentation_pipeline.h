@@ -37,6 +37,10 @@ enum class CutMethod
 const char*
 toString(CutMethod method);
 
+/// The most provisional segmentations SegmentationParameters::primitive_normal_passes may ask
+/// for (each costs about one clustering and cut; a second pass measured no better).
+constexpr int kMaxPrimitiveNormalPasses = 4;
+
 /// Every parameter of the method, with the paper's defaults where it has one.
 struct SegmentationParameters
 {
@@ -47,6 +51,12 @@ struct SegmentationParameters
   bool splat_weights = false; ///< weight points by splat area, for uneven sampling (section 4)
   /// Keep estimated normals from blurring across sharp edges (normal_sharpening.h).
   bool sharpen_normals = true;
+  /// Provisional segmentations whose primitives replace the estimated normals
+  /// (primitive_normals.h) before the tree is built: each pass builds a tree, cuts it by the
+  /// inlier test whatever `cut` says, and gives every point that lies within 3 noise levels of
+  /// its segment's primitive that primitive's normal. Not applied to given normals. 0: off
+  /// (half the time of clustering and cut; docs/SEGMENTATION.md).
+  int primitive_normal_passes = 1;
 
   // Algorithm 1.
   PrimitiveMask primitives = kAllPrimitives;
@@ -111,13 +121,13 @@ struct SegmentationParameters
 /// Wall-clock seconds of each stage.
 struct StageTimings
 {
-  double knn = 0, normals = 0, orientation = 0, curvatures = 0, weights = 0, clustering = 0,
-         cut = 0, refinement = 0, fitting = 0;
+  double knn = 0, normals = 0, orientation = 0, curvatures = 0, weights = 0,
+         primitive_normals = 0, clustering = 0, cut = 0, refinement = 0, fitting = 0;
   double
   total() const
   {
-    return knn + normals + orientation + curvatures + weights + clustering + cut + refinement +
-           fitting;
+    return knn + normals + orientation + curvatures + weights + primitive_normals + clustering +
+           cut + refinement + fitting;
   }
 };
 
@@ -136,8 +146,9 @@ struct PointGeometry
 };
 
 /// Computes normals (unless `input_normals` are given: then they are used as they are),
-/// orients them, and computes curvatures, weights and U from a k-NN table of the framed
-/// positions. `framed_positions` must already be in `frame`.
+/// orients them, computes curvatures, weights and U from a k-NN table of the framed
+/// positions, and then replaces estimated normals by those of provisional segmentations'
+/// primitives (params.primitive_normal_passes). `framed_positions` must already be in `frame`.
 /// \throws std::invalid_argument on bad parameters or too few points.
 PointGeometry
 computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,

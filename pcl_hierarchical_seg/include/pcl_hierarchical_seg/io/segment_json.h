@@ -100,8 +100,8 @@ struct SegmentsDocument
 };
 
 /// The stages of StageTimings with the names SEGMENTS.json gives them ("knn", "normals",
-/// "orientation", "curvatures", "weights", "clustering", "cut", "refinement", "fitting"),
-/// in pipeline order, with their seconds.
+/// "orientation", "curvatures", "weights", "primitive_normals", "clustering", "cut",
+/// "refinement", "fitting"), in pipeline order, with their seconds.
 std::vector<std::pair<std::string, double>>
 namedStageTimes(const StageTimings& timings);
 
