@@ -134,21 +134,25 @@ HierarchicalSegmentationState::computeGeometry(const hps::SegmentationParameters
                                                const KnnFunction& knn,
                                                const SegmentationProgressCallback& progress)
 {
-  const auto start = std::chrono::steady_clock::now();
-  report(progress, "knn", 0);
-  hps::KnnTable table = knn(rows_, std::max(params.k_graph, params.k_normals));
-  // The search ranked in the input's units; the core reads frame units. The distances are
-  // recomputed from the framed points in double rather than rescaled, so they are the same
-  // whatever the input's scale and offset.
-  for (std::size_t i = 0; i < table.size(); ++i)
-    for (std::size_t c = 0; c < table.k; ++c)
-      table.sq_distances[i * table.k + c] =
-          static_cast<float>((framed_[i] - framed_[table.row(i)[c]]).squaredNorm());
-  timings_.knn = secondsSince(start);
-  report(progress, "knn", 1);
-  report(progress, "geometry", 0);
-  geometry_ = hps::computePointGeometry(framed_, frame_, table, params,
-                                        normals_.empty() ? nullptr : &normals_, &timings_);
+  {
+    const auto start = std::chrono::steady_clock::now();
+    report(progress, "knn", 0);
+    hps::KnnTable table = knn(rows_, std::max(params.k_graph, params.k_normals));
+    // The search ranked in the input's units; the core reads frame units. The distances are
+    // recomputed from the framed points in double rather than rescaled, so they are the same
+    // whatever the input's scale and offset.
+    for (std::size_t i = 0; i < table.size(); ++i)
+      for (std::size_t c = 0; c < table.k; ++c)
+        table.sq_distances[i * table.k + c] =
+            static_cast<float>((framed_[i] - framed_[table.row(i)[c]]).squaredNorm());
+    timings_.knn = secondsSince(start);
+    report(progress, "knn", 1);
+    report(progress, "geometry", 0);
+    geometry_ = hps::computePointGeometry(framed_, frame_, table, params,
+                                          normals_.empty() ? nullptr : &normals_, &timings_);
+  }
+  // After the table is gone: a pass holds a tree and a cut (segmentation_pipeline.h).
+  hps::adoptProvisionalPrimitiveNormals(geometry_, params, &timings_);
   report(progress, "geometry", 1);
 }
 

@@ -126,6 +126,7 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
     t.normals += lap(clock);
   } else {
     g.data.normals = std::move(estimate.normals);
+    g.normals_estimated = true;
     if (params.sharpen_normals) {
       // The tolerance needs the noise level, which needs normals: a first estimate from the
       // PCA normals is good enough (sharpening changes normals only near edges).
@@ -154,29 +155,38 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   if (params.splat_weights) // splat areas (section 4), mean 1, for uneven sampling
     g.data.weights = splatWeights(table, table.columnsFor(params.k_normals));
   t.weights += lap(clock);
-  if (!input_normals && params.primitive_normal_passes > 0) {
-    // The provisional segmentations are always the inlier-test cut with its joins: the
-    // epsilon and count cuts have no notion of noise, and the cut asked for reads the final
-    // tree, so every cut the user asks for gains from the same normals.
-    SegmentationParameters provisional = params;
-    provisional.cut = CutMethod::InlierTest;
-    for (int pass = 0; pass < params.primitive_normal_passes; ++pass) {
-      const ClusterTree tree = clusterPoints(g, provisional);
-      const Segmentation seg = segmentTree(tree, g, provisional);
-      // Three noise levels keep the points a face's primitive describes and leave those
-      // across a blurred edge or off the surface with their own normals; on clean data the
-      // noise level is near round-off, so a twentieth of the spacing (as for superpoints)
-      // keeps the choice from depending on it (scale and offset invariance). The noise and
-      // quadric residuals stay those of the estimated normals, so the inlier tests keep
-      // their scale. A segment of under 100 points is often a fragment whose fit is a
-      // guess (a 31-point sphere's centre moved by 2e-8 of the diagonal when the part was
-      // scaled by 1000, and the tree with it): its points keep their own normals.
-      adoptPrimitiveNormals(seg, g.data.positions, g.data.normals,
-                            std::max(3.0 * g.noise_level, 0.05 * g.spacing), 100);
-    }
-    t.primitive_normals += lap(clock);
-  }
   return g;
+}
+
+void
+adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters& params,
+                                 StageTimings* timings)
+{
+  validateParameters(params);
+  if (!g.normals_estimated || params.primitive_normal_passes == 0)
+    return;
+  auto clock = std::chrono::steady_clock::now();
+  // The provisional segmentations are always the inlier-test cut with its joins: the
+  // epsilon and count cuts have no notion of noise, and the cut asked for reads the final
+  // tree, so every cut the user asks for gains from the same normals.
+  SegmentationParameters provisional = params;
+  provisional.cut = CutMethod::InlierTest;
+  for (int pass = 0; pass < params.primitive_normal_passes; ++pass) {
+    const ClusterTree tree = clusterPoints(g, provisional);
+    const Segmentation seg = segmentTree(tree, g, provisional);
+    // Three noise levels keep the points a face's primitive describes and leave those
+    // across a blurred edge or off the surface with their own normals; on clean data the
+    // noise level is near round-off, so a twentieth of the spacing (as for superpoints)
+    // keeps the choice from depending on it (scale and offset invariance). The noise and
+    // quadric residuals stay those of the estimated normals, so the inlier tests keep
+    // their scale. A segment of under 100 points is often a fragment whose fit is a
+    // guess (a 31-point sphere's centre moved by 2e-8 of the diagonal when the part was
+    // scaled by 1000, and the tree with it): its points keep their own normals.
+    adoptPrimitiveNormals(seg, g.data.positions, g.data.normals,
+                          std::max(3.0 * g.noise_level, 0.05 * g.spacing), 100);
+  }
+  if (timings)
+    timings->primitive_normals += lap(clock);
 }
 
 ClusterTree
@@ -293,11 +303,14 @@ runSegmentationPipeline(const std::vector<Eigen::Vector3d>& input_positions,
   std::vector<Eigen::Vector3d> framed(input_positions.size());
   for (std::size_t i = 0; i < framed.size(); ++i)
     framed[i] = frame.toFrame(input_positions[i]);
-  const KnnTable table =
-      computeKnnTable(framed, std::max(params.k_graph, params.k_normals), params.threads);
-  r.timings.knn = lap(clock);
-  r.geometry =
-      computePointGeometry(std::move(framed), frame, table, params, input_normals, &r.timings);
+  {
+    const KnnTable table =
+        computeKnnTable(framed, std::max(params.k_graph, params.k_normals), params.threads);
+    r.timings.knn = lap(clock);
+    r.geometry = computePointGeometry(std::move(framed), frame, table, params, input_normals,
+                                      &r.timings);
+  }
+  adoptProvisionalPrimitiveNormals(r.geometry, params, &r.timings);
   clock = std::chrono::steady_clock::now();
   r.tree = clusterPoints(r.geometry, params);
   r.timings.clustering = lap(clock);

@@ -143,19 +143,31 @@ struct PointGeometry
   double spacing = 0;
   /// Median local quadric residual: the noise level of the cloud, relative to the diagonal.
   double noise_level = 0;
+  /// The normals were estimated (not given): only those are replaced by the primitives'.
+  bool normals_estimated = false;
 };
 
 /// Computes normals (unless `input_normals` are given: then they are used as they are),
-/// orients them, computes curvatures, weights and U from a k-NN table of the framed
-/// positions, and then replaces estimated normals by those of provisional segmentations'
-/// primitives (params.primitive_normal_passes). `framed_positions` must already be in `frame`.
-/// \throws std::invalid_argument on bad parameters or too few points.
+/// orients them, and computes curvatures, weights and U from a k-NN table of the framed
+/// positions. The normals from the primitives (params.primitive_normal_passes) are a second
+/// step, adoptProvisionalPrimitiveNormals, run once the table is released. `framed_positions`
+/// must already be in `frame`. \throws std::invalid_argument on bad parameters or too few
+/// points.
 PointGeometry
 computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                      const NormalisedFrame& frame, const KnnTable& table,
                      const SegmentationParameters& params,
                      const std::vector<Eigen::Vector3d>* input_normals = nullptr,
                      StageTimings* timings = nullptr);
+
+/// Replaces estimated normals by those of provisional segmentations' primitives
+/// (primitive_normals.h): params.primitive_normal_passes times, a tree, the inlier-test cut
+/// whatever params.cut says, then adoptPrimitiveNormals. Nothing when the normals were given.
+/// Call it after the k-NN table is released: a pass holds a tree and a cut, as much memory as
+/// the clustering that follows.
+void
+adoptProvisionalPrimitiveNormals(PointGeometry& geometry, const SegmentationParameters& params,
+                                 StageTimings* timings = nullptr);
 
 /// Algorithm 1 on the geometry with the parameters' primitives and floor.
 ClusterTree
