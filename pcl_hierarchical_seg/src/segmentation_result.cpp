@@ -151,9 +151,15 @@ HierarchicalSegmentationState::computeGeometry(const hps::SegmentationParameters
     geometry_ = hps::computePointGeometry(framed_, frame_, table, params,
                                           normals_.empty() ? nullptr : &normals_, &timings_);
   }
-  // After the table is gone: a pass holds a tree and a cut (segmentation_pipeline.h).
-  hps::adoptProvisionalPrimitiveNormals(geometry_, params, &timings_);
   report(progress, "geometry", 1);
+  // After the table is gone: a pass holds a tree and a cut (segmentation_pipeline.h).
+  if (!normals_.empty() || params.primitive_normal_passes == 0)
+    return;
+  report(progress, "primitive_normals", 0);
+  hps::adoptProvisionalPrimitiveNormals(geometry_, params, &timings_, [&](double fraction) {
+    report(progress, "primitive_normals", fraction);
+  });
+  report(progress, "primitive_normals", 1);
 }
 
 bool

@@ -675,7 +675,8 @@ TEST(HierarchicalPrimitiveSegmentation, ReportsProgress)
     EXPECT_GE(fraction, 0);
     EXPECT_LE(fraction, 1);
   }
-  EXPECT_EQ(stages, (std::set<std::string>{ "knn", "geometry", "clustering", "segmentation" }));
+  EXPECT_EQ(stages, (std::set<std::string>{ "knn", "geometry", "primitive_normals",
+                                            "clustering", "segmentation" }));
   EXPECT_EQ(reports.back(), std::make_pair(std::string("segmentation"), 1.0));
   reports.clear();
   seg.setEpsilon(0.02);

@@ -160,7 +160,8 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
 
 void
 adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters& params,
-                                 StageTimings* timings)
+                                 StageTimings* timings,
+                                 const std::function<void(double)>& progress)
 {
   validateParameters(params);
   if (!g.normals_estimated || params.primitive_normal_passes == 0)
@@ -171,8 +172,18 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   // tree, so every cut the user asks for gains from the same normals.
   SegmentationParameters provisional = params;
   provisional.cut = CutMethod::InlierTest;
+  const double passes = params.primitive_normal_passes;
+  // Reported: each pass's clustering as its first 60 % (about its share of the time at 1M).
+  const auto report = [&](int pass, double fraction) {
+    if (progress)
+      progress((pass + fraction) / passes);
+  };
   for (int pass = 0; pass < params.primitive_normal_passes; ++pass) {
-    const ClusterTree tree = clusterPoints(g, provisional);
+    const ClusterTree tree =
+        clusterPoints(g, provisional, [&](std::size_t done, std::size_t all) {
+          report(pass, all ? 0.6 * static_cast<double>(done) / static_cast<double>(all) : 0.6);
+        });
+    report(pass, 0.6);
     const Segmentation seg = segmentTree(tree, g, provisional);
     // Three noise levels keep the points a face's primitive describes and leave those
     // across a blurred edge or off the surface with their own normals; on clean data the
@@ -184,6 +195,7 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
     // scaled by 1000, and the tree with it): its points keep their own normals.
     adoptPrimitiveNormals(seg, g.data.positions, g.data.normals,
                           std::max(3.0 * g.noise_level, 0.05 * g.spacing), 100);
+    report(pass, 1.0);
   }
   if (timings)
     timings->primitive_normals += lap(clock);
