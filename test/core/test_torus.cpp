@@ -1,5 +1,6 @@
 // Tests of the torus fit (core/torus.h), with the sign convention of PAPER_NOTES verified on
 // the convex outer half, the saddle inner half and a concave fillet.
+#include <pcl_hierarchical_seg/core/primitive_selection.h>
 #include <pcl_hierarchical_seg/core/torus.h>
 
 #include "fit_checks.h"
@@ -104,4 +105,37 @@ TEST(TorusFit, ReportsDegenerateInput)
   hps::PointData no_curvatures = plane.data;
   no_curvatures.curvatures.clear();
   EXPECT_EQ(hps::fitTorus(hps::PointSubset::all(no_curvatures), t), hps::FitStatus::Degenerate);
+}
+
+// A pipe bend (a quarter of a torus, the whole tube around) with curvatures spoilt, which the
+// paper's estimate needs (its minor radius is 1 / kappa): the radius of the cylinder fitted
+// to the bend is close to the tube's, and the torus built from it lands at the truth; it
+// replaces the torus fit only when its residual is lower.
+TEST(TorusFit, FromTheCylindersRadiusOnAPipeBend)
+{
+  std::mt19937_64 rng(11);
+  const hps_test::Pose pose = hps_test::randomPose(rng, 1.0);
+  hps_test::Sample s = hps_test::sampleTorus(pose, 4.0, 1.2, 0.5 * hps_test::kPi, 0,
+                                             2 * hps_test::kPi, 4000, rng);
+  std::normal_distribution<double> g(0, 0.3);
+  for (Eigen::Vector2d& k : s.data.curvatures)
+    k = k.cwiseProduct(Eigen::Vector2d(1 + g(rng), 1 + g(rng))); // 30 % curvature noise
+  const hps::PointSubset all = hps::PointSubset::all(s.data);
+  hps::PrimitiveFits fits;
+  hps::fitAllPrimitives(all, hps::kAllPrimitives, fits);
+  ASSERT_TRUE(fits[2].ok());
+  const double before = fits[4].ok() ? fits[4].residual : 1e300;
+  const double r = std::get<hps::Cylinder>(fits[2].primitive).radius;
+  EXPECT_NEAR(r, 1.2, 0.3) << "the cylinder's radius is near the tube's";
+  hps::Torus t;
+  ASSERT_EQ(hps::fitTorusWithMinorRadius(all, r, t), hps::FitStatus::Ok);
+  EXPECT_NEAR(t.major_radius, 4.0, 0.4);
+  EXPECT_NEAR(t.axis_dir.cross(pose.rotate(Eigen::Vector3d::UnitZ())).norm(), 0.0, 0.05);
+  hps::addTorusFromCylinder(all, hps::kAllPrimitives, fits);
+  ASSERT_TRUE(fits[4].ok());
+  EXPECT_LE(fits[4].residual, before);
+  std::printf("[pipe bend] torus residual %.3g closed form, %.3g from the cylinder's radius\n",
+              before, fits[4].residual);
+  // Without a cylinder, nothing to start from; with the wrong side, Degenerate or worse.
+  EXPECT_EQ(hps::fitTorusWithMinorRadius(all, 0.0, t), hps::FitStatus::Degenerate);
 }

@@ -5,6 +5,33 @@
 
 namespace hps {
 
+namespace {
+
+/// A torus whose generating circle has the radius of the cylinder fitted to the same points,
+/// signed by which side of the cylinder's axis the normals face (torus.h); Degenerate when
+/// it cannot be built.
+PrimitiveFit
+torusFromCylinder(const PointSubset& points, const Cylinder& cylinder)
+{
+  double side = 0;
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const Eigen::Vector3d d = points.position(i) - cylinder.axis_point;
+    side += points.weight(i) *
+            (d - d.dot(cylinder.axis_dir) * cylinder.axis_dir).dot(points.normal(i));
+  }
+  PrimitiveFit fit;
+  Torus torus;
+  fit.status =
+      fitTorusWithMinorRadius(points, side >= 0 ? cylinder.radius : -cylinder.radius, torus);
+  if (fit.ok()) {
+    fit.primitive = torus;
+    fit.residual = weightedSquaredResidual(fit.primitive, points);
+  }
+  return fit;
+}
+
+} // namespace
+
 void
 fitAllPrimitives(const PointSubset& points, PrimitiveMask enabled, PrimitiveFits& fits)
 {
@@ -14,6 +41,23 @@ fitAllPrimitives(const PointSubset& points, PrimitiveMask enabled, PrimitiveFits
       fits[t] = fitWithResidual(type, points);
     else
       fits[t] = PrimitiveFit{};
+  }
+}
+
+void
+addTorusFromCylinder(const PointSubset& points, PrimitiveMask enabled, PrimitiveFits& fits)
+{
+  // A pipe bend's curvatures are too noisy for the torus's own closed form (its minor
+  // radius is 1 / curvature), but the cylinder through the same points has nearly the
+  // bend's tube radius: under 0.2 % noise, on pipe_elbow's bend, RMS 0.040 of the diagonal
+  // from the closed form, 0.0022 from the cylinder's radius (the noise is 0.002).
+  const int cyl = static_cast<int>(PrimitiveType::Cylinder);
+  const int tor = static_cast<int>(PrimitiveType::Torus);
+  if ((enabled & maskOf(PrimitiveType::Torus)) && fits[cyl].ok()) {
+    const PrimitiveFit bent =
+        torusFromCylinder(points, std::get<Cylinder>(fits[cyl].primitive));
+    if (bent.ok() && (!fits[tor].ok() || bent.residual < fits[tor].residual))
+      fits[tor] = bent;
   }
 }
 

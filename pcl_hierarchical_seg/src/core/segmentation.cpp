@@ -34,6 +34,7 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
 {
   PrimitiveFits fits;
   fitAllPrimitives(points, options.primitives, fits);
+  addTorusFromCylinder(points, options.primitives, fits);
   // Polish every candidate before choosing: the closed forms take their axes from noisy
   // normals, and a cylinder or torus whose closed form is poor (normals blurred in a narrow
   // groove) can still be the type that fits once polished, so choosing among unpolished

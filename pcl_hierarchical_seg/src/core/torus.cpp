@@ -261,4 +261,27 @@ fitTorus(const PointSubset& points, Torus& torus)
   return status;
 }
 
+FitStatus
+fitTorusWithMinorRadius(const PointSubset& points, double signed_minor_radius, Torus& torus)
+{
+  if (!points.hasNormals())
+    return FitStatus::MissingNormals;
+  if (points.size < 7)
+    return FitStatus::TooFewPoints;
+  if (!std::isfinite(signed_minor_radius) || signed_minor_radius == 0)
+    return FitStatus::Degenerate;
+  double sw = 0, spp = 0;
+  Eigen::Vector3d sp = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) {
+    const double w = points.weight(i);
+    sw += w;
+    sp += w * points.position(i);
+    spp += w * points.position(i).squaredNorm();
+  }
+  if (!(sw > 0))
+    return FitStatus::Degenerate;
+  const double extent = std::sqrt(std::max(0.0, spp / sw - (sp / sw).squaredNorm()));
+  return fitTorusWithOffset(points, signed_minor_radius, extent, torus);
+}
+
 } // namespace hps

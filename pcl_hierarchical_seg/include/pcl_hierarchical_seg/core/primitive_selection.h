@@ -24,6 +24,12 @@ using PrimitiveFits = std::array<PrimitiveFit, kPrimitiveTypeCount>;
 void
 fitAllPrimitives(const PointSubset& points, PrimitiveMask enabled, PrimitiveFits& fits);
 
+/// Replaces the torus fit by one whose minor radius is the cylinder fit's (torus.h,
+/// fitTorusWithMinorRadius) when that one has the lower residual; needs both types enabled
+/// and fitted. For the segments' fits, not Algorithm 1's costs (docs/SEGMENTATION.md).
+void
+addTorusFromCylinder(const PointSubset& points, PrimitiveMask enabled, PrimitiveFits& fits);
+
 /// The type with the lowest residual among the successful fits (ties: the simpler type);
 /// -1 when every fit failed.
 int

@@ -49,4 +49,11 @@ struct Torus
 FitStatus
 fitTorus(const PointSubset& points, Torus& torus);
 
+/// The paper's torus fit with the minor radius known instead of taken from curvatures: each
+/// point moved by `signed_minor_radius` against its normal lands on the circular axis
+/// (positive when the normals point away from it, a convex tube). Beyond the paper: a
+/// cylinder fitted to a bend gives the radius far more reliably than noisy curvatures do.
+FitStatus
+fitTorusWithMinorRadius(const PointSubset& points, double signed_minor_radius, Torus& torus);
+
 } // namespace hps
