@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/io/config.h>
 #include <pcl_hierarchical_seg/primitive_coefficients.h>
 #include <pcl_hierarchical_seg/segmentation_result.h>
 
@@ -30,35 +31,32 @@ sameTreeParameters(const hps::SegmentationParameters& a, const hps::Segmentation
          a.superpoint_size == b.superpoint_size && a.superpoint_planes == b.superpoint_planes;
 }
 
-/// The parameters segmentTree reads for the inlier-test cut (the provisional segmentations
-/// of the primitive normals).
+/// Everything a provisional segmentation of the primitive normals reads: every parameter
+/// (the field table of io/config.h, so a new one cannot be forgotten) except those of the
+/// final cut alone and the thread count.
 bool
-sameInlierCutParameters(const hps::SegmentationParameters& a,
-                        const hps::SegmentationParameters& b)
+sameProvisionalParameters(hps::SegmentationParameters a, hps::SegmentationParameters b)
 {
-  return a.distance_factor == b.distance_factor && a.distance_floor == b.distance_floor &&
-         a.inlier_fraction == b.inlier_fraction && a.max_normal_angle == b.max_normal_angle &&
-         a.normal_fraction == b.normal_fraction && a.spine_search == b.spine_search &&
-         a.noise_level == b.noise_level && a.merge_neighbours == b.merge_neighbours &&
-         a.refine_first_max_noise == b.refine_first_max_noise &&
-         a.segment_cost == b.segment_cost && a.min_segment_points == b.min_segment_points &&
-         a.refine == b.refine && a.refinement_rounds == b.refinement_rounds &&
-         a.geometric_polish == b.geometric_polish;
+  for (hps::SegmentationParameters* p : { &a, &b }) {
+    p->cut = hps::CutMethod::InlierTest;
+    p->epsilon = 0;
+    p->segment_count = 0;
+    p->threads = 0;
+  }
+  return hps::listParameters(a) == hps::listParameters(b);
 }
 
-/// The parameters computePointGeometry reads (threads do not change its result): with
-/// primitive normals, also everything their provisional trees and cuts read.
+/// The parameters computePointGeometry and adoptProvisionalPrimitiveNormals read (threads do
+/// not change their result).
 bool
 sameGeometryParameters(const hps::SegmentationParameters& a,
                        const hps::SegmentationParameters& b)
 {
-  const bool same = a.k_graph == b.k_graph && a.k_normals == b.k_normals &&
-                    a.normal_weighting == b.normal_weighting &&
-                    a.splat_weights == b.splat_weights &&
-                    a.sharpen_normals == b.sharpen_normals &&
-                    a.primitive_normal_passes == b.primitive_normal_passes;
-  return same && (a.primitive_normal_passes == 0 ||
-                  (sameTreeParameters(a, b) && sameInlierCutParameters(a, b)));
+  if (a.primitive_normal_passes > 0 || b.primitive_normal_passes > 0)
+    return sameProvisionalParameters(a, b);
+  return a.k_graph == b.k_graph && a.k_normals == b.k_normals &&
+         a.normal_weighting == b.normal_weighting && a.splat_weights == b.splat_weights &&
+         a.sharpen_normals == b.sharpen_normals;
 }
 
 void
@@ -152,14 +150,11 @@ HierarchicalSegmentationState::computeGeometry(const hps::SegmentationParameters
                                           normals_.empty() ? nullptr : &normals_, &timings_);
   }
   report(progress, "geometry", 1);
-  // After the table is gone: a pass holds a tree and a cut (segmentation_pipeline.h).
-  if (!normals_.empty() || params.primitive_normal_passes == 0)
-    return;
-  report(progress, "primitive_normals", 0);
+  // After the table is gone: a pass holds a tree and a cut (segmentation_pipeline.h). The
+  // stage is reported only when a pass runs.
   hps::adoptProvisionalPrimitiveNormals(geometry_, params, &timings_, [&](double fraction) {
     report(progress, "primitive_normals", fraction);
   });
-  report(progress, "primitive_normals", 1);
 }
 
 bool

@@ -173,11 +173,13 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   SegmentationParameters provisional = params;
   provisional.cut = CutMethod::InlierTest;
   const double passes = params.primitive_normal_passes;
-  // Reported: each pass's clustering as its first 60 % (about its share of the time at 1M).
+  // Reported from 0 to 1, each pass's clustering as its first 60 % (about its share of the
+  // time at 1M).
   const auto report = [&](int pass, double fraction) {
     if (progress)
       progress((pass + fraction) / passes);
   };
+  report(0, 0.0);
   for (int pass = 0; pass < params.primitive_normal_passes; ++pass) {
     const ClusterTree tree =
         clusterPoints(g, provisional, [&](std::size_t done, std::size_t all) {

@@ -165,7 +165,8 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
 /// whatever params.cut says, then adoptPrimitiveNormals. Nothing when the normals were given.
 /// Call it after the k-NN table is released: a pass holds a tree and a cut, as much memory as
 /// the clustering that follows.
-/// \param progress optional, called with the fraction done (0 to 1).
+/// \param progress optional, called with the fraction done, from 0 to 1, only when a pass
+///        runs.
 void
 adoptProvisionalPrimitiveNormals(PointGeometry& geometry, const SegmentationParameters& params,
                                  StageTimings* timings = nullptr,
