@@ -149,6 +149,24 @@ weightSum(const PointSubset& points)
   return sum;
 }
 
+double
+rmsExtent(const PointSubset& points)
+{
+  double w = 0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size; ++i) {
+    w += points.weight(i);
+    c += points.weight(i) * points.position(i);
+  }
+  if (!(w > 0))
+    return 0;
+  c /= w;
+  double s = 0;
+  for (std::size_t i = 0; i < points.size; ++i)
+    s += points.weight(i) * (points.position(i) - c).squaredNorm();
+  return std::sqrt(s / w);
+}
+
 FitStatus
 fitPrimitive(PrimitiveType type, const PointSubset& points, Primitive& primitive)
 {

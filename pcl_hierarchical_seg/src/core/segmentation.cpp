@@ -9,25 +9,6 @@
 namespace hps {
 
 namespace {
-/// RMS distance of the points from their weighted centroid.
-double
-rmsExtent(const PointSubset& points)
-{
-  double w = 0;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < points.size; ++i) {
-    w += points.weight(i);
-    c += points.weight(i) * points.position(i);
-  }
-  if (!(w > 0))
-    return 0;
-  c /= w;
-  double s = 0;
-  for (std::size_t i = 0; i < points.size; ++i)
-    s += points.weight(i) * (points.position(i) - c).squaredNorm();
-  return std::sqrt(s / w);
-}
-
 /// One fit: every type, each polished, then the selection.
 PrimitiveFit
 fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)

@@ -1,4 +1,5 @@
 #include <pcl_hierarchical_seg/core/linear_algebra.h>
+#include <pcl_hierarchical_seg/core/primitive.h>
 #include <pcl_hierarchical_seg/core/torus.h>
 
 #include <Eigen/Geometry>
@@ -266,21 +267,11 @@ fitTorusWithMinorRadius(const PointSubset& points, double signed_minor_radius, T
 {
   if (!points.hasNormals())
     return FitStatus::MissingNormals;
-  if (points.size < 7)
+  if (points.size < minimumPoints(PrimitiveType::Torus))
     return FitStatus::TooFewPoints;
-  if (!std::isfinite(signed_minor_radius) || signed_minor_radius == 0)
+  const double extent = rmsExtent(points);
+  if (!std::isfinite(signed_minor_radius) || signed_minor_radius == 0 || !(extent > 0))
     return FitStatus::Degenerate;
-  double sw = 0, spp = 0;
-  Eigen::Vector3d sp = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < points.size; ++i) {
-    const double w = points.weight(i);
-    sw += w;
-    sp += w * points.position(i);
-    spp += w * points.position(i).squaredNorm();
-  }
-  if (!(sw > 0))
-    return FitStatus::Degenerate;
-  const double extent = std::sqrt(std::max(0.0, spp / sw - (sp / sw).squaredNorm()));
   return fitTorusWithOffset(points, signed_minor_radius, extent, torus);
 }
 

@@ -124,6 +124,11 @@ weightedNormalResidual(const Primitive& primitive, const PointSubset& points);
 double
 weightSum(const PointSubset& points);
 
+/// RMS distance of the points from their weighted centroid: the subset's size (0 when it
+/// has no weight).
+double
+rmsExtent(const PointSubset& points);
+
 /// Fits a primitive of the given type; on Ok, `primitive` holds it.
 FitStatus
 fitPrimitive(PrimitiveType type, const PointSubset& points, Primitive& primitive);
