@@ -45,12 +45,17 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-const char* const kCsvHeader =
-    "model,noise,mode,points,threads,runs,status,read_s,knn_s,normals_s,orientation_s,"
-    "curvatures_s,"
-    "weights_s,primitive_normals_s,clustering_s,cut_s,refinement_s,fitting_s,write_s,other_s,"
-    "wall_s,wall_min_s,"
-    "wall_max_s,cpu_s,peak_rss_bytes,bytes_per_point,segments,load_1min";
+/// The CSV's columns: the method's stages are those of SEGMENTS.json (namedStageTimes), with
+/// "_s", between the read and the write.
+std::string
+csvHeader()
+{
+  std::string header = "model,noise,mode,points,threads,runs,status,read_s,";
+  for (const auto& stage : hps::namedStageTimes(hps::StageTimings()))
+    header += stage.first + "_s,";
+  return header + "write_s,other_s,wall_s,wall_min_s,wall_max_s,cpu_s,peak_rss_bytes,"
+                  "bytes_per_point,segments,load_1min";
+}
 
 std::size_t
 toCount(const std::string& option, const std::string& text)
@@ -414,15 +419,14 @@ csvRow(const Args& args, const std::string& mode, std::size_t points, std::vecto
   std::ostringstream row;
   row << args.model << ',' << args.noise << ',' << mode << ',' << points << ',' << args.threads
       << ',' << runs.size() << ',' << m.status << ',';
+  const auto stages = hps::namedStageTimes(m.stages);
   if (m.ok()) {
-    const hps::StageTimings& t = m.stages;
-    const double other = m.wall - m.read - m.write - t.total();
-    for (double s :
-         { m.read, t.knn, t.normals, t.orientation, t.curvatures, t.weights,
-           t.primitive_normals, t.clustering, t.cut, t.refinement, t.fitting, m.write, other })
-      row << fixed(s) << ',';
+    row << fixed(m.read) << ',';
+    for (const auto& stage : stages)
+      row << fixed(stage.second) << ',';
+    row << fixed(m.write) << ',' << fixed(m.wall - m.read - m.write - m.stages.total()) << ',';
   } else {
-    row << ",,,,,,,,,,,,,";
+    row << std::string(stages.size() + 3, ','); // read, the stages, write, other
   }
   row << fixed(m.wall) << ',' << fixed(wall_min) << ',' << fixed(wall_max) << ','
       << fixed(m.cpu) << ',' << m.peak_rss << ','
@@ -441,12 +445,12 @@ printRun(const std::string& mode, std::size_t points, std::size_t index, const R
               mode.c_str(), points, index, r.status.c_str(), r.wall, r.cpu,
               static_cast<double>(r.peak_rss) / 1048576.0,
               static_cast<double>(r.peak_rss) / static_cast<double>(points));
-  if (r.ok())
-    std::printf("  read %.3f knn %.3f normals %.3f orient %.3f curv %.3f prim-normals %.3f "
-                "clustering %.3f cut %.3f refine %.3f fit %.3f write %.3f  %zu segments",
-                r.read, r.stages.knn, r.stages.normals, r.stages.orientation,
-                r.stages.curvatures, r.stages.primitive_normals, r.stages.clustering,
-                r.stages.cut, r.stages.refinement, r.stages.fitting, r.write, r.segments);
+  if (r.ok()) {
+    std::printf("  read %.3f", r.read);
+    for (const auto& [name, seconds] : hps::namedStageTimes(r.stages))
+      std::printf(" %s %.3f", name.c_str(), seconds);
+    std::printf(" write %.3f  %zu segments", r.write, r.segments);
+  }
   std::printf("\n");
   std::fflush(stdout);
 }
@@ -464,7 +468,7 @@ main(int argc, char** argv)
     return 1;
   }
   try {
-    std::ofstream csv = hps_bench::openCsv(args.csv, kCsvHeader);
+    std::ofstream csv = hps_bench::openCsv(args.csv, csvHeader().c_str());
     std::string dir = args.work_dir;
     const bool temporary = dir.empty();
     if (temporary) {
