@@ -109,3 +109,70 @@ TEST(PrimitiveSelection, DisabledTypesAreNotFitted)
   EXPECT_EQ(hps::lowestResidual(fits), -1);
   EXPECT_EQ(hps::selectPrimitive(fits, 300, 300), -1);
 }
+
+#include <pcl_hierarchical_seg/core/geometric_refinement.h>
+#include <pcl_hierarchical_seg/core/segmentation.h>
+#include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/generator/generator.h>
+
+#include <cstdio>
+
+namespace {
+
+// The bend of the generator's pipe_elbow with noise of 0.2 % of the diagonal, with the
+// pipeline's own normals and curvatures: the torus on the cylinder's radius, polished, fits
+// both walls at the noise with the true radii, and the segment fit chooses a torus. The
+// torus's closed form alone, printed beside it, starts far off (RMS 0.040 and 0.027 of the
+// diagonal, against 0.008 and 0.005 on the cylinder's radius).
+TEST(TorusFromCylinder, FitsANoisyPipeBendAtTheNoise)
+{
+  hps::generator::GeneratorOptions options;
+  options.points = 30000;
+  options.noise = 0.002;
+  const auto m = hps::generator::generateModel("pipe_elbow", options);
+  const hps::PipelineResult r =
+      hps::runSegmentationPipeline(m.points.positions, hps::SegmentationParameters());
+  const double scale = r.geometry.frame.scale;
+  int bends = 0;
+  for (const auto& patch : m.patches) {
+    if (patch.type != hps::PrimitiveType::Torus)
+      continue;
+    ++bends;
+    std::vector<hps::PointIndex> points;
+    for (std::size_t i = 0; i < m.labels.size(); ++i)
+      if (m.labels[i] == patch.label)
+        points.push_back(static_cast<hps::PointIndex>(i));
+    const hps::PointSubset bend =
+        hps::PointSubset::of(r.geometry.data, points.data(), points.size());
+    const auto rms = [&](const hps::PrimitiveFit& f) {
+      return std::sqrt(f.residual / static_cast<double>(points.size()));
+    };
+    hps::PrimitiveFits fits;
+    hps::fitAllPrimitives(bend, hps::kAllPrimitives, fits);
+    const double closed = fits[4].ok() ? rms(fits[4]) : -1;
+    hps::addTorusFromCylinder(bend, hps::kAllPrimitives, fits);
+    ASSERT_TRUE(fits[4].ok()) << patch.role;
+    const double started = rms(fits[4]);
+    hps::Primitive polished = fits[4].primitive;
+    const double polished_rms = std::sqrt(hps::refineGeometrically(polished, bend) /
+                                          static_cast<double>(points.size()));
+    const auto& torus = std::get<hps::Torus>(polished);
+    const auto& truth = std::get<hps::Torus>(patch.primitive);
+    std::printf("[%s] %zu points: torus RMS %.4f closed form, %.4f on the cylinder's radius, "
+                "%.4f polished (noise %.4f); R %.4f (true %.4f), r %.4f (true %.4f)\n",
+                patch.role.c_str(), points.size(), closed, started, polished_rms, options.noise,
+                torus.major_radius, truth.major_radius / scale, torus.minor_radius,
+                truth.minor_radius / scale);
+    EXPECT_LT(polished_rms, 1.5 * options.noise) << patch.role;
+    EXPECT_NEAR(torus.major_radius, truth.major_radius / scale,
+                0.05 * truth.major_radius / scale);
+    EXPECT_NEAR(torus.minor_radius, truth.minor_radius / scale,
+                0.05 * truth.minor_radius / scale);
+    hps::SegmentFitOptions fit;
+    fit.geometric_refinement = true;
+    EXPECT_EQ(hps::fitSegment(bend, fit).type(), hps::PrimitiveType::Torus) << patch.role;
+  }
+  EXPECT_EQ(bends, 2) << "the bend's outer wall and bore";
+}
+
+} // namespace

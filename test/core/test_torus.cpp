@@ -107,10 +107,12 @@ TEST(TorusFit, ReportsDegenerateInput)
   EXPECT_EQ(hps::fitTorus(hps::PointSubset::all(no_curvatures), t), hps::FitStatus::Degenerate);
 }
 
-// A pipe bend (a quarter of a torus, the whole tube around) with curvatures spoilt, which the
-// paper's estimate needs (its minor radius is 1 / kappa): the radius of the cylinder fitted
-// to the bend is close to the tube's, and the torus built from it lands at the truth; it
-// replaces the torus fit only when its residual is lower.
+// The construction on a pipe bend (a quarter of a torus, the whole tube around) with its
+// curvatures spoilt by 30 %: the cylinder fitted to the bend has nearly the tube's radius,
+// and the torus built on it has the true major radius and axis. With exact normals the
+// closed form recovers this bend too, so addTorusFromCylinder must leave its residual no
+// worse; the noisy case, where the closed form fails, is
+// TorusFromCylinder.FitsANoisyPipeBendAtTheNoise (test_primitive_selection.cpp).
 TEST(TorusFit, FromTheCylindersRadiusOnAPipeBend)
 {
   std::mt19937_64 rng(11);
