@@ -50,7 +50,8 @@ addTorusFromCylinder(const PointSubset& points, PrimitiveMask enabled, Primitive
   // A pipe bend's curvatures are too noisy for the torus's own closed form (its minor
   // radius is 1 / curvature), but the cylinder through the same points has nearly the
   // bend's tube radius: under 0.2 % noise, on pipe_elbow's bend, RMS 0.040 of the diagonal
-  // from the closed form, 0.0022 from the cylinder's radius (the noise is 0.002).
+  // from the closed form, 0.008 from the cylinder's radius, which the polish takes to the
+  // noise, 0.002 (TorusFromCylinder.FitsANoisyPipeBendAtTheNoise).
   const int cyl = static_cast<int>(PrimitiveType::Cylinder);
   const int tor = static_cast<int>(PrimitiveType::Torus);
   if ((enabled & maskOf(PrimitiveType::Torus)) && fits[cyl].ok()) {
