@@ -44,6 +44,7 @@ min_segment_points: 20         # smaller segments dissolve into their neighbours
 # Algorithm 2 and the reported primitives.
 refine: true                   # run Algorithm 2 on the cut segments
 refinement_rounds: 4           # rounds of Algorithm 2 at most
+refinement_margin: 1           # Algorithm 2: a point moves only if closer by this many segment RMS residuals
 geometric_polish: true         # Levenberg-Marquardt polish of each segment's primitive
 
 threads: 0                     # OpenMP threads (0: all cores)

@@ -85,6 +85,8 @@ const Field kFields[] = {
     "smaller segments dissolve into their neighbours (0: keep all)" },
   { "refine", &P::refine, "run Algorithm 2 on the cut segments" },
   { "refinement_rounds", &P::refinement_rounds, "rounds of Algorithm 2 at most" },
+  { "refinement_margin", &P::refinement_margin,
+    "Algorithm 2: a point moves only if closer by this many segment RMS residuals" },
   { "geometric_polish", &P::geometric_polish,
     "Levenberg-Marquardt polish of each segment's primitive" },
   { "threads", &P::threads, "OpenMP threads (0: all cores)" },

@@ -33,7 +33,8 @@ sameTreeParameters(const hps::SegmentationParameters& a, const hps::Segmentation
 
 /// Everything a provisional segmentation of the primitive normals reads: every parameter
 /// (the field table of io/config.h, so a new one cannot be forgotten) except those of the
-/// final cut alone and the thread count.
+/// final cut alone (the provisional cut is the inlier test without the refinement margin,
+/// adoptProvisionalPrimitiveNormals) and the thread count.
 bool
 sameProvisionalParameters(hps::SegmentationParameters a, hps::SegmentationParameters b)
 {
@@ -41,6 +42,7 @@ sameProvisionalParameters(hps::SegmentationParameters a, hps::SegmentationParame
     p->cut = hps::CutMethod::InlierTest;
     p->epsilon = 0;
     p->segment_count = 0;
+    p->refinement_margin = 0;
     p->threads = 0;
   }
   return hps::listParameters(a) == hps::listParameters(b);

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <iostream>
 #include <numeric>
+#include <random>
 
 #include "primitive_sampling.h"
 
@@ -139,4 +142,91 @@ TEST(BoundaryRefinement, RidgePointsTieToTheLowerLabelWhateverTheScaleOrOrder)
   EXPECT_EQ(refined(1000.0 / 3.0, order), reference);
   std::shuffle(order.begin(), order.end(), rng);
   EXPECT_EQ(refined(1.0, order), reference);
+}
+
+namespace {
+/// A rounded edge: the plane z = 0 (x < 0) turns down through a quarter cylinder of radius
+/// `radius` about the y axis line (0, y, -radius) into the plane x = radius (z < -radius),
+/// each face `length` wide, with Gaussian noise of sigma along the surface normal. Labels:
+/// 0 top plane, 1 fillet, 2 side plane. Points at an even density.
+Roof
+roundedEdge(std::mt19937_64& rng, double radius, double length, double sigma, int per_unit)
+{
+  Roof r;
+  std::normal_distribution<double> noise(0.0, sigma);
+  const double fillet = radius * kPi / 2; // arc length of the quarter cylinder
+  const double total = 2 * length + fillet;
+  const int n = static_cast<int>(per_unit * total * 2); // y spans [0, 2]
+  for (int i = 0; i < n; ++i) {
+    const double s = uniform(rng, 0, total), y = uniform(rng, 0, 2);
+    Eigen::Vector3d p, normal;
+    std::uint32_t label;
+    if (s < length) {
+      p = Eigen::Vector3d(s - length, y, 0);
+      normal = Eigen::Vector3d::UnitZ();
+      label = 0;
+    } else if (s < length + fillet) {
+      const double a = (s - length) / radius; // 0 at the top plane, pi/2 at the side
+      normal = Eigen::Vector3d(std::sin(a), 0, std::cos(a));
+      p = Eigen::Vector3d(0, y, -radius) + radius * normal;
+      label = 1;
+    } else {
+      p = Eigen::Vector3d(radius, y, -radius - (s - length - fillet));
+      normal = Eigen::Vector3d::UnitX();
+      label = 2;
+    }
+    r.data.positions.push_back(p + noise(rng) * normal);
+    r.data.normals.push_back(normal);
+    r.truth.push_back(label);
+  }
+  return r;
+}
+} // namespace
+
+// Under noise, the nearest primitive is a biased judge at a tangent-continuous join: a fillet
+// point pushed outwards by its noise lies nearer the faces' planes (which pass outside the
+// fillet), so plain nearest-primitive moves strip the fillet of its outer points, its refit
+// radius shrinks, and the next round strips more. A move must beat the point's own primitive
+// by the noise the two segments' fits show (margin_factor times the smaller RMS).
+TEST(BoundaryRefinement, AMarginOfTheSegmentsNoiseKeepsANoisyFilletFromShrinking)
+{
+  std::mt19937_64 rng(104);
+  const Roof edge = roundedEdge(rng, 0.5, 1.0, 0.01, 1500);
+  const hps::NeighbourGraph graph =
+      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  const auto wrongAfter = [&](std::vector<std::uint32_t> labels, double margin_factor) {
+    hps::BoundaryRefinementOptions o;
+    o.margin_factor = margin_factor;
+    hps::refineBoundaries(edge.data, graph, labels, o);
+    std::size_t wrong = 0;
+    for (std::size_t p = 0; p < labels.size(); ++p)
+      wrong += labels[p] != edge.truth[p];
+    return wrong;
+  };
+  // From the true labels, the nearest primitive strips the fillet; the margin keeps it.
+  const std::size_t plain = wrongAfter(edge.truth, 0.0);
+  const std::size_t kept = wrongAfter(edge.truth, 1.0);
+  // A cut that gave the fillet's first 0.4 (of 0.79, along the surface) to the top plane:
+  // beyond the noise, the points are clearly nearer the cylinder, and the margin still lets
+  // them go back, up to where the two primitives are within the noise of each other.
+  std::vector<std::uint32_t> overgrown = edge.truth;
+  std::size_t wrong_before = 0;
+  for (std::size_t p = 0; p < overgrown.size(); ++p) {
+    const Eigen::Vector3d& x = edge.data.positions[p];
+    if (edge.truth[p] == 1 && 0.5 * std::atan2(x.x(), x.z() + 0.5) < 0.4) {
+      overgrown[p] = 0;
+      ++wrong_before;
+    }
+  }
+  const std::size_t recovered = wrongAfter(overgrown, 1.0);
+  const std::size_t recovered_plain = wrongAfter(overgrown, 0.0);
+  std::cout << "points off their true face (of " << edge.truth.size()
+            << "), from the truth: nearest primitive " << plain << ", with the noise margin "
+            << kept << "; from an overgrown top plane (" << wrong_before
+            << " wrong): nearest primitive " << recovered_plain << ", with the margin "
+            << recovered << "\n";
+  EXPECT_GT(plain, 200u);
+  EXPECT_LT(10 * kept, plain);
+  EXPECT_LT(2 * recovered, wrong_before);
+  EXPECT_LT(recovered, recovered_plain);
 }

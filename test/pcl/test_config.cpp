@@ -55,6 +55,7 @@ unusualParameters()
   p.min_segment_points = 5;
   p.refine = !p.refine;
   p.refinement_rounds = 2;
+  p.refinement_margin = 0.25;
   p.geometric_polish = !p.geometric_polish;
   p.threads = 3;
   return p;

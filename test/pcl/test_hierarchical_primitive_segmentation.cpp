@@ -421,6 +421,12 @@ TEST(HierarchicalPrimitiveSegmentation, ReCutReusesTheTree)
   // With normals from a provisional segmentation (the default), the refinement shapes the
   // normals too: everything again. Without them, the refinement only re-cuts.
   ASSERT_EQ(seg.getPrimitiveNormalPasses(), 1);
+  // ... but for the refinement margin, which the provisional segmentation does not use.
+  seg.setRefinementMargin(0.5);
+  EXPECT_EQ(seg.getRefinementMargin(), 0.5);
+  seg.extract(second);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 1u);
+  EXPECT_EQ(seg.getTreeBuildCount(), 1u);
   seg.setRefinementRounds(2);
   seg.extract(second);
   EXPECT_EQ(seg.getGeometryComputationCount(), 2u);
@@ -509,6 +515,12 @@ TEST(HierarchicalPrimitiveSegmentation, RefusesBadInputWithoutCrashing)
             std::string::npos);
   expectRefused(seg, "primitives");
   seg.setPrimitiveTypes(hps::kAllPrimitives);
+  testing::internal::CaptureStderr();
+  seg.setRefinementMargin(-1);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("setRefinementMargin"),
+            std::string::npos);
+  expectRefused(seg, "refinement_margin");
+  seg.setRefinementMargin(1);
   seg.setCutMethod(hps::CutMethod::SegmentCount);
   expectRefused(seg, "segment_count");
   seg.setCutMethod(hps::CutMethod::InlierTest);

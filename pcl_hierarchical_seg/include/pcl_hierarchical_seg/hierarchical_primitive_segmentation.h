@@ -235,6 +235,19 @@ public:
   {
     return params_.refinement_rounds;
   }
+  /// Algorithm 2 moves a point only to a primitive closer than its own by this many RMS
+  /// residuals of the two segments (default 1; 0: the nearest, as printed).
+  void
+  setRefinementMargin(double residuals)
+  {
+    setParameter(&hps::SegmentationParameters::refinement_margin, residuals,
+                 "setRefinementMargin");
+  }
+  double
+  getRefinementMargin() const
+  {
+    return params_.refinement_margin;
+  }
   /// Segments with fewer points dissolve into their neighbours (0: keep all).
   void
   setMinSegmentPoints(std::size_t points)

@@ -43,6 +43,8 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
     return place[a] != place[b] ? place[a] < place[b] : a < b;
   });
   std::vector<std::optional<Primitive>> primitive(label_count);
+  std::vector<double> rms(label_count,
+                          0.0); // of each primitive over the points it was fitted on
   std::vector<std::vector<PointIndex>> members(label_count);
   std::vector<std::uint8_t> pending(n); // to be looked at in the coming sweeps
   // `count` rounds at most, the clusters marked in `dissolve` without a primitive.
@@ -63,10 +65,12 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
         const std::vector<PointIndex> strided =
             evenStride(members[l].data(), members[l].size(), options.max_fit_points);
         const std::vector<PointIndex>& fitted = strided.empty() ? members[l] : strided;
-        const PrimitiveFit fit =
-            fitSegment(PointSubset::of(data, fitted.data(), fitted.size()), options.fit);
-        if (fit.ok())
+        const PointSubset points = PointSubset::of(data, fitted.data(), fitted.size());
+        const PrimitiveFit fit = fitSegment(points, options.fit);
+        if (fit.ok()) {
           primitive[l] = fit.primitive;
+          rms[l] = std::sqrt(fit.residual / std::max(weightSum(points), 1e-300));
+        }
       }
       std::vector<std::optional<PrimitiveEvaluator>> at(label_count);
       for (std::size_t l = 0; l < label_count; ++l)
@@ -101,16 +105,22 @@ refineBoundaries(const PointData& data, const NeighbourGraph& graph,
             continue;
           const Eigen::Vector3d& x = data.positions[p];
           std::uint32_t best = own;
-          double best_d = distanceTo(own, x);
+          const double own_d = distanceTo(own, x);
+          double best_d = own_d;
           for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q) {
             const std::uint32_t other = labels[*q];
             if (other == own || other == best || !isMovable(movable, other))
               continue;
             const double d = distanceTo(other, x);
-            // Closer by more than the tie distance; a tie keeps the point where it is, or
-            // (leaving) gives it to the lower label: round-off and the order of the point's
-            // neighbours (the input's, among equal distances) cannot decide.
-            const bool closer = d < best_d - options.tie_distance;
+            // Closer than its own primitive by more than the margin (the noise both
+            // segments' fits show: under noise the nearest primitive is a biased judge, see
+            // the header) and than the best so far by more than the tie distance; a tie
+            // keeps the point where it is, or (leaving) gives it to the lower label:
+            // round-off and the order of the point's neighbours (the input's, among equal
+            // distances) cannot decide.
+            const double margin = std::max(
+                options.tie_distance, options.margin_factor * std::min(rms[own], rms[other]));
+            const bool closer = d < own_d - margin && d < best_d - options.tie_distance;
             const bool tie_to_lower =
                 best != own && other < best && std::abs(d - best_d) <= options.tie_distance;
             if (closer || tie_to_lower) {

@@ -64,6 +64,8 @@ validateParameters(const SegmentationParameters& p)
     fail("segment_count must be >= 1 for the segment-count cut");
   if (p.refinement_rounds < 0)
     fail("refinement_rounds must be >= 0");
+  if (!(p.refinement_margin >= 0) || !std::isfinite(p.refinement_margin))
+    fail("refinement_margin must be finite and >= 0");
   if (!(p.distance_factor > 0) || !(p.distance_floor >= 0))
     fail("distance_factor must be > 0 and distance_floor >= 0");
   if (!(p.inlier_fraction > 0 && p.inlier_fraction <= 1) ||
@@ -172,6 +174,11 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   // tree, so every cut the user asks for gains from the same normals.
   SegmentationParameters provisional = params;
   provisional.cut = CutMethod::InlierTest;
+  // Algorithm 2 by the nearest primitive. With the margin here as well, the noisy parts
+  // gained little more (0.844 mIoU against 0.841 with it in the final segmentation only),
+  // Fit4CAD nothing (0.780 against 0.781), and a clean flange's bore came out in two halves
+  // (0.884 against 0.994); docs/SEGMENTATION.md "A margin in Algorithm 2".
+  provisional.refinement_margin = 0;
   const double passes = params.primitive_normal_passes;
   // Reported from 0 to 1, each pass's clustering as its first 60 % (about its share of the
   // time at 1M).
@@ -272,7 +279,11 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   BoundaryRefinementOptions ro;
   ro.max_rounds = params.refine ? params.refinement_rounds : 0;
   ro.fit = fit;
-  ro.fit.geometric_refinement = false; // the rounds only need distances; polish once, below
+  // Each round's primitives polished as the reported ones are: a closed form fitted to a
+  // noisy fillet or a thin band misplaces the boundary by its own error (clean generator
+  // parts 0.983 -> 0.993 mIoU, Fit4CAD 0.767 -> 0.782; docs/SEGMENTATION.md).
+  ro.fit.geometric_refinement = params.geometric_polish;
+  ro.margin_factor = params.refinement_margin;
   ro.threads = params.threads;
   // Algorithm 2, with fragments (segments too small to be a feature) dissolved into their
   // neighbours.

@@ -40,6 +40,18 @@ struct BoundaryRefinementOptions
   /// any noise or sampling step (1e-9 and 1e-8 measured alike on the generator's parts).
   /// 0: any margin.
   double tie_distance = 1e-9;
+  /// A point leaves its cluster only for a primitive closer than its own by more than this
+  /// many times the RMS residual of the two clusters' fits (the smaller of the two), and the
+  /// tie distance at least. Under noise the nearest primitive is a biased judge where faces
+  /// join tangentially: a fillet point that its noise pushed outwards lies nearer the
+  /// neighbouring faces' planes (which pass outside the fillet), so nearest-primitive moves
+  /// strip the fillet of its outer points, its refit radius shrinks, and the next round
+  /// strips more (test_boundary_refinement.cpp: 592 of 8,356 points leave a correct noisy
+  /// fillet). Within the noise both primitives explain the point, so it stays. The RMS is
+  /// that of the segment, not the cloud's noise level: on sparse clean clouds the latter
+  /// measures sampling, not noise (Fit4CAD's 1,500-point clouds: 1.6 % of the diagonal).
+  /// 0: the nearest primitive, as printed.
+  double margin_factor = 0.0;
   /// A cluster's primitive is fitted on an even stride (in place order) of at most this many
   /// of its points: a fit on 20,000 points is as exact as the distances it is used for need,
   /// and the rounds otherwise refit million-point faces in full four times. 0: every point.

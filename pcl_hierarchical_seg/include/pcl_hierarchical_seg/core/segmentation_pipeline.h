@@ -113,6 +113,10 @@ struct SegmentationParameters
   // Algorithm 2 and the reported primitives.
   bool refine = true;
   int refinement_rounds = 4;
+  /// A point moves only to a primitive closer than its own by this many RMS residuals of the
+  /// two segments (BoundaryRefinementOptions::margin_factor); 0: the nearest, as printed.
+  /// The provisional segmentations of primitive_normal_passes use 0 (docs/SEGMENTATION.md).
+  double refinement_margin = 1.0;
   bool geometric_polish = true; ///< Levenberg-Marquardt on each segment's primitive
 
   int threads = 0; ///< <= 0: all cores
