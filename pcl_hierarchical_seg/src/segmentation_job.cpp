@@ -43,7 +43,7 @@ std::size_t
 minimumValidPoints(const SegmentationParameters& params)
 {
   return std::max(pcl::HierarchicalSegmentationState::kMinimumPoints,
-                  std::max(params.k_graph, params.k_normals) + 1);
+                  knnColumns(params) + 1);
 }
 
 void

@@ -57,8 +57,8 @@ sameGeometryParameters(const hps::SegmentationParameters& a,
   if (a.primitive_normal_passes > 0 || b.primitive_normal_passes > 0)
     return sameProvisionalParameters(a, b);
   return a.k_graph == b.k_graph && a.k_normals == b.k_normals &&
-         a.normal_weighting == b.normal_weighting && a.splat_weights == b.splat_weights &&
-         a.sharpen_normals == b.sharpen_normals;
+         a.k_normals_wide == b.k_normals_wide && a.normal_weighting == b.normal_weighting &&
+         a.splat_weights == b.splat_weights && a.sharpen_normals == b.sharpen_normals;
 }
 
 void
@@ -137,19 +137,24 @@ HierarchicalSegmentationState::computeGeometry(const hps::SegmentationParameters
   {
     const auto start = std::chrono::steady_clock::now();
     report(progress, "knn", 0);
-    hps::KnnTable table = knn(rows_, std::max(params.k_graph, params.k_normals));
     // The search ranked in the input's units; the core reads frame units. The distances are
     // recomputed from the framed points in double rather than rescaled, so they are the same
     // whatever the input's scale and offset.
-    for (std::size_t i = 0; i < table.size(); ++i)
-      for (std::size_t c = 0; c < table.k; ++c)
-        table.sq_distances[i * table.k + c] =
-            static_cast<float>((framed_[i] - framed_[table.row(i)[c]]).squaredNorm());
+    const auto framedSearch = [&](std::size_t k) {
+      hps::KnnTable table = knn(rows_, k);
+      for (std::size_t i = 0; i < table.size(); ++i)
+        for (std::size_t c = 0; c < table.k; ++c)
+          table.sq_distances[i * table.k + c] =
+              static_cast<float>((framed_[i] - framed_[table.row(i)[c]]).squaredNorm());
+      return table;
+    };
+    const hps::KnnTable table = framedSearch(hps::knnColumns(params));
     timings_.knn = secondsSince(start);
     report(progress, "knn", 1);
     report(progress, "geometry", 0);
     geometry_ = hps::computePointGeometry(framed_, frame_, table, params,
-                                          normals_.empty() ? nullptr : &normals_, &timings_);
+                                          normals_.empty() ? nullptr : &normals_, &timings_,
+                                          framedSearch);
   }
   report(progress, "geometry", 1);
   // After the table is gone: a pass holds a tree and a cut (segmentation_pipeline.h). The
@@ -185,7 +190,7 @@ HierarchicalSegmentationState::run(const hps::SegmentationParameters& params,
     return fail(std::to_string(rows_.size()) + " valid (finite, indexed) points of " +
                 std::to_string(input_size_) + "; at least " + std::to_string(kMinimumPoints) +
                 " are needed");
-  const std::size_t k = std::max(params.k_graph, params.k_normals);
+  const std::size_t k = hps::knnColumns(params);
   if (k >= rows_.size())
     return fail("k_graph and k_normals (" + std::to_string(k) +
                 ") must be smaller than the number of valid points (" +

@@ -190,3 +190,89 @@ TEST(NormalEstimation, BadInputThrows)
   nan[10].x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(hps::estimateNormals(nan, t, params), std::invalid_argument);
 }
+
+namespace {
+
+hps::NormalEstimate
+wideNormalsOf(const hps::PointData& data, std::size_t k, std::size_t k_wide)
+{
+  const hps::KnnTable table = hps::computeKnnTable(data.positions, std::max(k, k_wide));
+  hps::NormalEstimationParams params;
+  params.k = k;
+  params.k_wide = k_wide;
+  return hps::estimateNormals(data.positions, table, params);
+}
+
+/// Mean angle error (degrees) of the points whose distance to the edge x = 0 (of the
+/// dihedral below) is in [lo, hi).
+double
+meanErrorAtEdgeDistance(const hps_test::Sample& s, const std::vector<Eigen::Vector3d>& normals,
+                        double lo, double hi)
+{
+  double sum = 0;
+  int count = 0;
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const Eigen::Vector3d& p = s.data.positions[i];
+    const double d = std::max(std::abs(p.x()), std::abs(p.z()));
+    if (d >= lo && d < hi) {
+      sum += unorientedAngleDeg(normals[i], s.data.normals[i]);
+      ++count;
+    }
+  }
+  EXPECT_GT(count, 100) << "band [" << lo << ", " << hi << ")";
+  return sum / count;
+}
+
+} // namespace
+
+// A noisy right-angled dihedral (the floor z = 0, x in [0, 1], and the wall x = 0, z in
+// [0, 1]), noise 0.3 of the spacing, as the generator's parts at 0.2 % noise measure: the wide
+// normals average the noise away from the edge and leave the edge's own normals alone.
+TEST(NormalEstimation, WideNormalsAverageNoiseButNotAcrossAnEdge)
+{
+  std::mt19937_64 rng(11);
+  hps_test::Sample s;
+  const int per_face = 20000;
+  for (int i = 0; i < per_face; ++i)
+    s.add({ hps_test::uniform(rng, 0, 1), hps_test::uniform(rng, 0, 1), 0 }, { 0, 0, 1 });
+  for (int i = 0; i < per_face; ++i)
+    s.add({ 0, hps_test::uniform(rng, 0, 1), hps_test::uniform(rng, 0, 1) }, { 1, 0, 0 });
+  const double spacing = 1.0 / std::sqrt(static_cast<double>(per_face));
+  s.addNoise(0.3 * spacing, rng);
+  const hps::NormalEstimate narrow = wideNormalsOf(s.data, 20, 0);
+  const hps::NormalEstimate wide = wideNormalsOf(s.data, 20, 40);
+  const double far_narrow = meanErrorAtEdgeDistance(s, narrow.normals, 6 * spacing, 1);
+  const double far_wide = meanErrorAtEdgeDistance(s, wide.normals, 6 * spacing, 1);
+  const double near_narrow = meanErrorAtEdgeDistance(s, narrow.normals, 0, 2 * spacing);
+  const double near_wide = meanErrorAtEdgeDistance(s, wide.normals, 0, 2 * spacing);
+  std::printf("[dihedral, noise 0.3 spacing] mean normal error: far from the edge %.2f deg "
+              "(k 20) -> %.2f (wide 40); within 2 spacings %.2f -> %.2f\n",
+              far_narrow, far_wide, near_narrow, near_wide);
+  EXPECT_LT(far_wide, 0.85 * far_narrow);
+  EXPECT_LT(near_wide, 1.05 * near_narrow);
+  // The plane residuals, the noise measure, stay the k-neighbourhood's.
+  EXPECT_EQ(wide.plane_residuals, narrow.plane_residuals);
+}
+
+// On a clean curved surface the wider neighbourhood is less planar (its residual grows with
+// its radius squared), so few points take its normal, and those that do lose nothing: on a
+// cylinder a wider, still symmetric, neighbourhood's normal is as good.
+TEST(NormalEstimation, WideNormalsLeaveCleanCurvedSurfacesAsGood)
+{
+  std::mt19937_64 rng(12);
+  const hps_test::Sample s = hps_test::sampleCylinder(hps_test::randomPose(rng, 1.0), 0.2, 1.0,
+                                                      2 * hps_test::kPi, 20000, rng);
+  const hps::NormalEstimate narrow = wideNormalsOf(s.data, 20, 0);
+  const hps::NormalEstimate wide = wideNormalsOf(s.data, 20, 40);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < s.data.positions.size(); ++i)
+    changed += unorientedAngleDeg(narrow.normals[i], wide.normals[i]) > 1e-6;
+  const AngleStats a = angleErrors(narrow.normals, s.data.normals);
+  const AngleStats b = angleErrors(wide.normals, s.data.normals);
+  std::printf("[clean cylinder] %zu of %zu normals wide; error mean %.4f -> %.4f, max %.3f -> "
+              "%.3f deg\n",
+              changed, s.data.positions.size(), a.mean, b.mean, a.max, b.max);
+  EXPECT_LT(changed, s.data.positions.size() / 5);
+  EXPECT_LE(b.mean, 1.02 * a.mean);
+  EXPECT_LE(b.max, 1.02 * a.max);
+}

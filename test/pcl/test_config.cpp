@@ -25,6 +25,7 @@ unusualParameters()
   SegmentationParameters p;
   p.k_graph = 7;
   p.k_normals = 33;
+  p.k_normals_wide = 50;
   p.normal_weighting = NormalWeighting::GaussianGlobal;
   p.splat_weights = !p.splat_weights;
   p.sharpen_normals = !p.sharpen_normals;

@@ -453,10 +453,15 @@ TEST(HierarchicalPrimitiveSegmentation, ReCutReusesTheTree)
   seg.extract(second);
   EXPECT_EQ(seg.getGeometryComputationCount(), 4u);
   EXPECT_EQ(seg.getTreeBuildCount(), 5u);
+  seg.setWideNormalNeighbours(48);
+  EXPECT_EQ(seg.getWideNormalNeighbours(), 48u);
+  seg.extract(second);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 5u);
+  EXPECT_EQ(seg.getTreeBuildCount(), 6u);
   // So does a new cloud, even the same object.
   seg.setInputCloud(cloud);
   seg.extract(second);
-  EXPECT_EQ(seg.getGeometryComputationCount(), 5u);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 6u);
 }
 
 TEST(HierarchicalPrimitiveSegmentation, RefusesBadInputWithoutCrashing)

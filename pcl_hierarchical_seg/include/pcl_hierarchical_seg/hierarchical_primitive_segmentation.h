@@ -144,6 +144,18 @@ public:
   {
     return params_.k_normals;
   }
+  /// Neighbours of the wide normals of noisy clouds (0 or not above the normal neighbours:
+  /// off; hps::SegmentationParameters::k_normals_wide).
+  void
+  setWideNormalNeighbours(std::size_t k)
+  {
+    setParameter(&hps::SegmentationParameters::k_normals_wide, k, "setWideNormalNeighbours");
+  }
+  std::size_t
+  getWideNormalNeighbours() const
+  {
+    return params_.k_normals_wide;
+  }
   /// Relative RMS threshold of the two epsilon cuts (paper: 0.01 of the diagonal).
   void
   setEpsilon(double epsilon)

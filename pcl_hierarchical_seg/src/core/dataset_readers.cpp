@@ -547,7 +547,7 @@ fitSinglePrimitive(const std::vector<Eigen::Vector3d>& cloud, const Primitive& t
   }
   out.centroid /= static_cast<double>(cloud.size());
   const KnnTable table =
-      computeKnnTable(framed, std::max(params.k_graph, params.k_normals), params.threads);
+      computeKnnTable(framed, knnColumns(params), params.threads);
   const PointGeometry geometry = computePointGeometry(std::move(framed), frame, table, params);
   const PointSubset all = PointSubset::all(geometry.data);
 

@@ -82,11 +82,18 @@ validateParameters(const SegmentationParameters& p)
          "]");
 }
 
+std::size_t
+knnColumns(const SegmentationParameters& params)
+{
+  return std::max(params.k_graph, params.k_normals);
+}
+
 PointGeometry
 computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                      const NormalisedFrame& frame, const KnnTable& table,
                      const SegmentationParameters& params,
-                     const std::vector<Eigen::Vector3d>* input_normals, StageTimings* timings)
+                     const std::vector<Eigen::Vector3d>* input_normals, StageTimings* timings,
+                     const KnnSearch& wide_search)
 {
   validateParameters(params);
   StageTimings local;
@@ -116,6 +123,29 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
     std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(n / 2), d.end());
     g.spacing = d[n / 2];
   }
+  // The noise level of the PCA normals, measured once for the wide normals and sharpening.
+  double pca_noise = -1;
+  if (!input_normals && params.k_normals_wide > np.k && params.k_normals_wide < n) {
+    // Under noise a k_normals neighbourhood is too small to average it out (the denser the
+    // cloud, the smaller the neighbourhood and the noisier the normal), but a wide one
+    // blurs edges and curvature: a point takes the wide normal only where the wide
+    // neighbourhood is as planar as its own. Only on noisy clouds: on clean ones the wide
+    // normal changed segmentations it could not improve (cup_socket 1.000 -> 0.929).
+    pca_noise =
+        noiseLevel(quadricResiduals(g.data.positions, estimate.normals, table,
+                                    table.columnsFor(params.k_normals), params.threads));
+    if (pca_noise > kWideNormalsMinNoise * g.spacing) {
+      const KnnTable wide =
+          wide_search
+              ? wide_search(params.k_normals_wide)
+              : computeKnnTable(g.data.positions, params.k_normals_wide, params.threads);
+      requireTableOf(wide, g.data.positions, "computePointGeometry (wide normals)");
+      NormalEstimationParams wp = np;
+      wp.k_wide = wide.columnsFor(params.k_normals_wide);
+      estimate.normals = estimateNormals(g.data.positions, wide, wp).normals;
+      pca_noise = -1; // other normals, another noise level
+    }
+  }
   if (input_normals) {
     if (input_normals->size() != n)
       throw std::invalid_argument(
@@ -133,8 +163,10 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
       // The tolerance needs the noise level, which needs normals: a first estimate from the
       // PCA normals is good enough (sharpening changes normals only near edges).
       const double noise =
-          noiseLevel(quadricResiduals(g.data.positions, g.data.normals, table,
-                                      table.columnsFor(params.k_normals), params.threads));
+          pca_noise >= 0 ? pca_noise
+                         : noiseLevel(quadricResiduals(g.data.positions, g.data.normals, table,
+                                                       table.columnsFor(params.k_normals),
+                                                       params.threads));
       sharpenNormals(g.data.positions, g.data.normals, g.plane_residuals, table,
                      table.columnsFor(params.k_normals), std::max(2.0 * noise, 1e-6),
                      params.threads);
@@ -329,8 +361,7 @@ runSegmentationPipeline(const std::vector<Eigen::Vector3d>& input_positions,
   for (std::size_t i = 0; i < framed.size(); ++i)
     framed[i] = frame.toFrame(input_positions[i]);
   {
-    const KnnTable table =
-        computeKnnTable(framed, std::max(params.k_graph, params.k_normals), params.threads);
+    const KnnTable table = computeKnnTable(framed, knnColumns(params), params.threads);
     r.timings.knn = lap(clock);
     r.geometry = computePointGeometry(std::move(framed), frame, table, params, input_normals,
                                       &r.timings);

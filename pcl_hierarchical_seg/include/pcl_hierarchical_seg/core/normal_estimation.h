@@ -28,6 +28,14 @@ struct NormalEstimationParams
   /// Neighbours per point, the point itself not counted: the neighbourhood is the point and the
   /// first k columns of the table (paper: 20 for clean data, up to 40 for noisy data).
   std::size_t k = 20;
+  /// A wider neighbourhood (the point and the first k_wide columns; 0 or <= k: off): the
+  /// point takes its plane's normal where that plane's RMS residual is at most wide_ratio
+  /// times the k-neighbourhood's, i.e. where no edge or curvature enters the wider one, so
+  /// only the noise is averaged further. The plane residuals stay the k-neighbourhood's.
+  std::size_t k_wide = 0;
+  /// 1.2: on the generator's parts with 0.2 % noise, 1.35 lowered the mean mIoU (0.839
+  /// against 0.847).
+  double wide_ratio = 1.2;
   NormalWeighting weighting = NormalWeighting::GaussianPerPoint;
   /// OpenMP threads; <= 0 means omp_get_max_threads(). The result does not depend on it.
   int threads = 0;

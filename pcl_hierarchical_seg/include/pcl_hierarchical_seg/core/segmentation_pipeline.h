@@ -41,12 +41,24 @@ toString(CutMethod method);
 /// for (each costs about one clustering and cut; a second pass measured no better).
 constexpr int kMaxPrimitiveNormalPasses = 4;
 
+/// The noise level, as a fraction of the point spacing, above which the wide normals
+/// (SegmentationParameters::k_normals_wide) are used. The generator's parts with 0.2 % noise
+/// measure 0.18-0.35; noise-free ones 0; Fit4CAD's sparse clouds, whose "noise" is
+/// sampling, 0-0.41 (docs/SEGMENTATION.md "Wide normals under noise").
+constexpr double kWideNormalsMinNoise = 0.15;
+
 /// Every parameter of the method, with the paper's defaults where it has one.
 struct SegmentationParameters
 {
   // Per-point geometry (section 2.1).
   std::size_t k_graph = 10;   ///< neighbours for the connectivity graph U
   std::size_t k_normals = 20; ///< neighbours for normals and curvatures (20 clean, 40 noisy)
+  /// Noisy clouds (measured noise above kWideNormalsMinNoise of the point spacing): a point
+  /// takes the normal of its k_normals_wide neighbours where they are as planar as its
+  /// k_normals (normal_estimation.h). Dense noisy clouds need it: at 100,000 points and 0.2 %
+  /// noise the k_normals normals shatter faces (docs/SEGMENTATION.md). 0, or not above
+  /// k_normals: off.
+  std::size_t k_normals_wide = 40;
   NormalWeighting normal_weighting = NormalWeighting::GaussianPerPoint;
   bool splat_weights = false; ///< weight points by splat area, for uneven sampling (section 4)
   /// Keep estimated normals from blurring across sharp edges (normal_sharpening.h).
@@ -151,18 +163,27 @@ struct PointGeometry
   bool normals_estimated = false;
 };
 
+/// A k-NN search of the framed positions: the table of their k nearest neighbours.
+using KnnSearch = std::function<KnnTable(std::size_t k)>;
+
+/// Columns of the k-NN table computePointGeometry reads: max(k_graph, k_normals).
+std::size_t
+knnColumns(const SegmentationParameters& params);
+
 /// Computes normals (unless `input_normals` are given: then they are used as they are),
 /// orients them, and computes curvatures, weights and U from a k-NN table of the framed
-/// positions. The normals from the primitives (params.primitive_normal_passes) are a second
-/// step, adoptProvisionalPrimitiveNormals, run once the table is released. `framed_positions`
-/// must already be in `frame`. \throws std::invalid_argument on bad parameters or too few
-/// points.
+/// positions. On a noisy cloud (kWideNormalsMinNoise) with params.k_normals_wide set, a
+/// second, wider table is asked of `wide_search` (or, if it is empty, of computeKnnTable)
+/// for the wide normals, and released before this returns. The normals from the primitives
+/// (params.primitive_normal_passes) are a second step, adoptProvisionalPrimitiveNormals, run
+/// once the table is released. `framed_positions` must already be in `frame`. \throws
+/// std::invalid_argument on bad parameters or too few points.
 PointGeometry
 computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                      const NormalisedFrame& frame, const KnnTable& table,
                      const SegmentationParameters& params,
                      const std::vector<Eigen::Vector3d>* input_normals = nullptr,
-                     StageTimings* timings = nullptr);
+                     StageTimings* timings = nullptr, const KnnSearch& wide_search = {});
 
 /// Replaces estimated normals by those of provisional segmentations' primitives
 /// (primitive_normals.h): params.primitive_normal_passes times, a tree, the inlier-test cut

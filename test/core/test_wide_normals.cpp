@@ -1,0 +1,113 @@
+// The wide normals of noisy clouds (SegmentationParameters::k_normals_wide) in the pipeline:
+// switched on by the measured noise, off on clean clouds, and what they are for, a dense
+// noisy part that the k_normals normals shatter.
+#include <pcl_hierarchical_seg/core/segmentation_metrics.h>
+#include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/generator/generator.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace {
+
+/// Mean unoriented angle (degrees) between estimated and true normals.
+double
+meanAngleDeg(const std::vector<Eigen::Vector3d>& estimated,
+             const std::vector<Eigen::Vector3d>& truth)
+{
+  double sum = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    sum += std::acos(std::min(1.0, std::abs(estimated[i].normalized().dot(truth[i])))) * 180 /
+           3.14159265358979323846;
+  return sum / static_cast<double>(truth.size());
+}
+
+/// The per-point geometry of the pipeline (PCA normals, before any provisional pass).
+hps::PointGeometry
+geometryOf(const std::vector<Eigen::Vector3d>& positions,
+           const hps::SegmentationParameters& params)
+{
+  const hps::NormalisedFrame frame = hps::NormalisedFrame::of(positions);
+  std::vector<Eigen::Vector3d> framed(positions.size());
+  for (std::size_t i = 0; i < framed.size(); ++i)
+    framed[i] = frame.toFrame(positions[i]);
+  const hps::KnnTable table = hps::computeKnnTable(framed, hps::knnColumns(params));
+  return hps::computePointGeometry(std::move(framed), frame, table, params);
+}
+
+/// The geometry with the wide normals off and on (k_normals_wide 0 and 40).
+struct OffAndOn
+{
+  hps::PointGeometry off, on;
+};
+
+OffAndOn
+geometriesOf(const std::vector<Eigen::Vector3d>& positions)
+{
+  hps::SegmentationParameters off, on;
+  off.k_normals_wide = 0;
+  on.k_normals_wide = 40;
+  return { geometryOf(positions, off), geometryOf(positions, on) };
+}
+
+hps::generator::GeneratedModel
+part(const char* name, std::size_t points, double noise)
+{
+  hps::generator::GeneratorOptions options;
+  options.points = points;
+  options.noise = noise;
+  return hps::generator::generateModel(name, options);
+}
+
+} // namespace
+
+TEST(WideNormals, OnANoisyCloudTheyAreCloserToTheTruth)
+{
+  const auto m = part("plate_holes", 30000, 0.002);
+  const OffAndOn g = geometriesOf(m.points.positions);
+  const hps::PointGeometry &a = g.off, &b = g.on;
+  const double error_a = meanAngleDeg(a.data.normals, m.points.normals);
+  const double error_b = meanAngleDeg(b.data.normals, m.points.normals);
+  std::printf("[plate_holes, 30k, 0.2 %% noise] noise %.3f of the spacing; mean normal error "
+              "%.2f deg (k 20) -> %.2f (wide 40)\n",
+              a.noise_level / a.spacing, error_a, error_b);
+  EXPECT_GT(a.noise_level, hps::kWideNormalsMinNoise * a.spacing);
+  EXPECT_LT(error_b, 0.9 * error_a);
+  // The noise level and the plane residuals are still those of the k_normals fits.
+  EXPECT_EQ(a.plane_residuals, b.plane_residuals);
+}
+
+TEST(WideNormals, OnACleanCloudNothingChanges)
+{
+  const auto m = part("cup_socket", 20000, 0.0);
+  const OffAndOn g = geometriesOf(m.points.positions);
+  const hps::PointGeometry &a = g.off, &b = g.on;
+  EXPECT_LT(a.noise_level, hps::kWideNormalsMinNoise * a.spacing);
+  EXPECT_EQ(a.data.normals, b.data.normals);
+  EXPECT_EQ(a.data.curvatures, b.data.curvatures);
+}
+
+// What they are for: at 100,000 points and 0.2 % noise the k_normals normals are noisy enough
+// (the neighbourhoods shrink with the spacing; the noise does not) to shatter the hole walls
+// of plate_holes (20 segments for 10, measured); the wide normals keep them whole.
+TEST(WideNormals, ADenseNoisyPartKeepsItsHoleWalls)
+{
+  const auto m = part("plate_holes", 100000, 0.002);
+  hps::SegmentationParameters off, on;
+  off.k_normals_wide = 0;
+  on.k_normals_wide = 40;
+  const hps::PipelineResult a = hps::runSegmentationPipeline(m.points.positions, off);
+  const hps::PipelineResult b = hps::runSegmentationPipeline(m.points.positions, on);
+  const double miou_a = hps::labellingAgreement(m.labels, a.segmentation.labels);
+  const double miou_b = hps::labellingAgreement(m.labels, b.segmentation.labels);
+  const std::size_t truth = m.patches.size();
+  std::printf("[plate_holes, 100k, 0.2 %% noise] %zu true segments; k 20 normals: %zu "
+              "segments, mIoU %.3f; wide normals: %zu, %.3f\n",
+              truth, a.segmentation.segments.size(), miou_a, b.segmentation.segments.size(),
+              miou_b);
+  EXPECT_GT(miou_b, miou_a + 0.05);
+  EXPECT_GE(miou_b, 0.84);
+  EXPECT_LE(b.segmentation.segments.size(), truth + 2);
+}
