@@ -295,6 +295,9 @@ TEST(ConfigYaml, BundledFiles)
   SegmentationParameters noisy_expected;
   noisy_expected.k_normals = 40;
   expectSame(hps::readConfigFile(dir + "noisy.yaml"), noisy_expected);
+  SegmentationParameters depth_expected;
+  depth_expected.noise_level = 0.001;
+  expectSame(hps::readConfigFile(dir + "depth_camera.yaml"), depth_expected);
   // Every parameter is spelt out in the default file, so it documents them all.
   const std::string text = hps_test::readBytes(dir + "default.yaml");
   for (const std::string& name : hps::parameterNames())

@@ -1,0 +1,56 @@
+# hps_segment configuration for real depth-camera scans (structured light, time of flight,
+# stereo) of a scene about a metre across: the library defaults with the noise level given
+# instead of measured. Use with
+#   hps_segment INPUT.xyz -o OUT.pcd --config config/depth_camera.yaml
+# Why: the measured noise level (the scatter about local quadrics of 20 neighbours) sees only
+# a depth camera's fine scatter, not its low-frequency warp (a wall bends by millimetres over
+# its width), so the inlier test's limit is too tight and flat surfaces shatter: on the
+# shared real scan curvsurf_sample.xyz (9,664 points) the measured noise gave 83 segments, with
+# the cone and the torus found as a cylinder and a cone; noise_level 0.001 gives 13, each of
+# the four seeded solids in a segment of its type (docs/REAL_DATA.md "A real depth scan").
+# Raise it for farther or noisier scans (0.002 joined the wall and the table into one cone
+# there), lower it for closer ones. Every other key keeps the library default.
+
+# Per-point geometry (paper section 2.1).
+k_graph: 10                    # neighbours of the connectivity graph U
+k_normals: 20                  # neighbours for normals and curvatures (20 clean, 40 noisy)
+k_normals_wide: 40             # noisy clouds: neighbours of a wider normal where as planar (0: off)
+normal_weighting: gaussian_per_point  # uniform | gaussian_per_point | gaussian_global
+splat_weights: false           # weight points by splat area (uneven sampling, section 4)
+sharpen_normals: true          # keep normals from blurring across sharp edges
+primitive_normal_passes: 1     # provisional segmentations whose primitives give the normals (0: off)
+
+# Algorithm 1: the cluster tree.
+primitives: [plane, sphere, cylinder, cone, torus]  # types the clustering may use (or: all)
+cost_floor: 1e-05              # unions with a relative RMS below this cost 0 (fraction of the diagonal)
+lazy_updates: true             # lazy re-keying and sampled fits (false: Algorithm 1 as printed)
+sample_size: 48                # points of a sampled fit (0: every point)
+normal_length: 0.5             # normal term of Cost(e), in point spacings (0: the paper's cost)
+superpoint_radius: 3           # superpoints as the tree's bottom level: radius in point spacings (0: off)
+superpoint_normal_step: 12     # superpoints: normal step (degrees)
+superpoint_size: 64            # superpoints: largest size (points)
+superpoint_planes: false       # superpoints: merges inside one cost the plane's residual alone
+
+# The cut (section 3.2).
+cut: inlier_test               # inlier_test | stop_at_first_violation | skip_violating_merges | segment_count
+epsilon: 0.01                  # relative RMS threshold of the two epsilon cuts
+segment_count: 0               # segments of the segment_count cut
+distance_factor: 4             # inlier test: distance limit in noise levels
+distance_floor: 0.002          # inlier test: smallest distance limit (fraction of the diagonal)
+inlier_fraction: 0.99          # inlier test: fraction of points within the distance limit
+max_normal_angle: 25           # inlier test: normal angle limit (degrees)
+normal_fraction: 0.9           # inlier test: fraction of normals within the angle limit
+spine_search: true             # inlier test: bisect chains of small merges (false: every node top-down)
+noise_level: 0.001             # noise level, fraction of the diagonal (0: measured on the cloud)
+merge_neighbours: true         # join adjacent segments one primitive explains
+refine_first_max_noise: 0      # run Algorithm 2 before the joins too below this noise level (0: never, 1: always)
+segment_cost: 20               # description-length price of a segment in nats (0: off)
+min_segment_points: 20         # smaller segments dissolve into their neighbours (0: keep all)
+
+# Algorithm 2 and the reported primitives.
+refine: true                   # run Algorithm 2 on the cut segments
+refinement_rounds: 4           # rounds of Algorithm 2 at most
+refinement_margin: 1           # Algorithm 2: a point moves only if closer by this many segment RMS residuals
+geometric_polish: true         # Levenberg-Marquardt polish of each segment's primitive
+
+threads: 0                     # OpenMP threads (0: all cores)
