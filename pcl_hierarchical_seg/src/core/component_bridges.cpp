@@ -23,6 +23,9 @@ toBoxPoint(const Eigen::Vector3d& p)
   return BoxPoint(p.x(), p.y(), p.z());
 }
 
+/// Sets of more points than this find their bridge from the outside (see below).
+constexpr std::size_t kLargeSet = 512;
+
 /// A candidate bridge, ordered by length then indices (so that ties are deterministic).
 struct Candidate
 {
@@ -69,24 +72,46 @@ componentBridges(const std::vector<Eigen::Vector3d>& positions,
     // minimum spanning tree (cut property), and each set is joined to another.
     const std::size_t largest = static_cast<std::size_t>(
         std::max_element(set_size.begin(), set_size.end()) - set_size.begin());
+    // A set's nearest foreign point, asked of the tree of every point with a predicate, walks
+    // the set's own points first: m^2 for a set of m points (half the time of a 200,000-point
+    // stereo scan with many components). So a large set is asked the other way round: its
+    // own tree, queried from every point outside it, n log m.
     std::vector<Candidate> best(count);
-    std::vector<Entry> found;
-    for (std::size_t p = 0; p < positions.size(); ++p) {
-      const std::size_t s = set_of[p];
-      if (s == largest)
-        continue;
-      found.clear();
-      tree.query(bgi::nearest(toBoxPoint(positions[p]), 1) &&
-                     bgi::satisfies([&](const Entry& e) { return set_of[e.second] != s; }),
-                 std::back_inserter(found));
-      if (found.empty())
-        continue;
-      const PointIndex q = found.front().second;
+    const auto offer = [&](std::size_t s, std::size_t p, PointIndex q) {
       Candidate c{ (positions[p] - positions[q]).squaredNorm(),
                    std::min<PointIndex>(static_cast<PointIndex>(p), q),
                    std::max<PointIndex>(static_cast<PointIndex>(p), q) };
       if (c < best[s])
         best[s] = c;
+    };
+    std::vector<Entry> found;
+    for (std::size_t p = 0; p < positions.size(); ++p) {
+      const std::size_t s = set_of[p];
+      if (s == largest || set_size[s] > kLargeSet)
+        continue;
+      found.clear();
+      tree.query(bgi::nearest(toBoxPoint(positions[p]), 1) &&
+                     bgi::satisfies([&](const Entry& e) { return set_of[e.second] != s; }),
+                 std::back_inserter(found));
+      if (!found.empty())
+        offer(s, p, found.front().second);
+    }
+    for (std::size_t s = 0; s < count; ++s) {
+      if (s == largest || set_size[s] <= kLargeSet)
+        continue;
+      std::vector<Entry> own;
+      own.reserve(set_size[s]);
+      for (std::size_t p = 0; p < positions.size(); ++p)
+        if (set_of[p] == s)
+          own.push_back(entries[p]);
+      const bgi::rtree<Entry, bgi::rstar<16>> set_tree(own.begin(), own.end());
+      for (std::size_t q = 0; q < positions.size(); ++q) {
+        if (set_of[q] == s)
+          continue;
+        found.clear();
+        set_tree.query(bgi::nearest(toBoxPoint(positions[q]), 1), std::back_inserter(found));
+        offer(s, found.front().second, static_cast<PointIndex>(q));
+      }
     }
     std::vector<Candidate> round;
     for (std::size_t s = 0; s < count; ++s)
