@@ -200,7 +200,9 @@ wideNormalsOf(const hps::PointData& data, std::size_t k, std::size_t k_wide)
   hps::NormalEstimationParams params;
   params.k = k;
   params.k_wide = k_wide;
-  return hps::estimateNormals(data.positions, table, params);
+  hps::NormalEstimate e = hps::estimateNormals(data.positions, table, params);
+  hps::widenNormals(data.positions, table, params, e);
+  return e;
 }
 
 /// Mean angle error (degrees) of the points whose distance to the edge x = 0 (of the

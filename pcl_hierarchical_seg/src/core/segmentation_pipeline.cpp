@@ -113,7 +113,6 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   np.weighting = params.normal_weighting;
   np.threads = params.threads;
   NormalEstimate estimate = estimateNormals(g.data.positions, table, np);
-  g.plane_residuals = std::move(estimate.plane_residuals);
   g.graph = symmetricKnnGraph(table, table.columnsFor(params.k_graph));
   {
     const std::size_t col = table.columnsFor(params.k_graph) - 1;
@@ -139,13 +138,13 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
           wide_search
               ? wide_search(params.k_normals_wide)
               : computeKnnTable(g.data.positions, params.k_normals_wide, params.threads);
-      requireTableOf(wide, g.data.positions, "computePointGeometry (wide normals)");
       NormalEstimationParams wp = np;
-      wp.k_wide = wide.columnsFor(params.k_normals_wide);
-      estimate.normals = estimateNormals(g.data.positions, wide, wp).normals;
+      wp.k_wide = params.k_normals_wide;
+      widenNormals(g.data.positions, wide, wp, estimate);
       pca_noise = -1; // other normals, another noise level
     }
   }
+  g.plane_residuals = std::move(estimate.plane_residuals);
   if (input_normals) {
     if (input_normals->size() != n)
       throw std::invalid_argument(

@@ -28,10 +28,8 @@ struct NormalEstimationParams
   /// Neighbours per point, the point itself not counted: the neighbourhood is the point and the
   /// first k columns of the table (paper: 20 for clean data, up to 40 for noisy data).
   std::size_t k = 20;
-  /// A wider neighbourhood (the point and the first k_wide columns; 0 or <= k: off): the
-  /// point takes its plane's normal where that plane's RMS residual is at most wide_ratio
-  /// times the k-neighbourhood's, i.e. where no edge or curvature enters the wider one, so
-  /// only the noise is averaged further. The plane residuals stay the k-neighbourhood's.
+  /// widenNormals: the wider neighbourhood (the point and the first k_wide columns; 0 or
+  /// <= k: off).
   std::size_t k_wide = 0;
   /// 1.2: on the generator's parts with 0.2 % noise, 1.35 lowered the mean mIoU (0.839
   /// against 0.847).
@@ -68,5 +66,18 @@ struct NormalEstimate
 NormalEstimate
 estimateNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& table,
                 const NormalEstimationParams& params = NormalEstimationParams());
+
+/// Gives each point of `estimate` (estimateNormals with params.k) the normal of its
+/// params.k_wide-neighbourhood plane where that plane's RMS residual is at most
+/// params.wide_ratio times the k-neighbourhood's, i.e. where no edge or curvature enters the
+/// wider one, so only the noise is averaged further. Points whose k residual is 0 (no plane,
+/// or an exact one) keep theirs; the plane residuals stay the k-neighbourhood's.
+/// \param wide_table the k-NN table of `positions` with at least k_wide columns (fewer on a
+///        tiny cloud: KnnTable::columnsFor).
+/// \return how many normals were replaced. \throws std::invalid_argument when the table or
+///         the estimate is not of `positions`.
+std::size_t
+widenNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& wide_table,
+             const NormalEstimationParams& params, NormalEstimate& estimate);
 
 } // namespace hps
