@@ -67,3 +67,47 @@ TEST(GeometricRefinement, KeepsAnExactFitAndPlanes)
   ASSERT_EQ(hps::fitPrimitive(hps::PrimitiveType::Plane, plane.all(), q), hps::FitStatus::Ok);
   EXPECT_LT(hps::refineGeometrically(q, plane.all()), 1e-20);
 }
+
+// The polish's Jacobian is analytic: each row must be the derivative of the signed distance
+// along applyParameterUpdate's steps, which central differences give to about 1e-9 here.
+TEST(GeometricRefinement, TheDistanceGradientIsTheDerivativeOfTheUpdate)
+{
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto randomUnit = [&] {
+    return Eigen::Vector3d(u(rng), u(rng), u(rng) + 2).normalized();
+  };
+  std::vector<hps::Primitive> primitives;
+  primitives.push_back(hps::Sphere{ Eigen::Vector3d(0.3, -0.2, 0.1), 1.3 });
+  primitives.push_back(hps::Cylinder{ Eigen::Vector3d(0.1, 0.2, -0.3), randomUnit(), 0.8 });
+  primitives.push_back(hps::Cone{ Eigen::Vector3d(-0.2, 0.1, 0.4), randomUnit(), 0.6 });
+  primitives.push_back(hps::Torus{ Eigen::Vector3d(0.2, 0.1, -0.1), randomUnit(), 1.5, 0.4 });
+  int behind_apex = 0;
+  for (const hps::Primitive& p : primitives) {
+    SCOPED_TRACE(hps::toString(hps::typeOf(p)));
+    const int dof = hps::parameterCount(hps::typeOf(p));
+    const hps::DistanceGradient gradient_of(p);
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::Vector3d x(2 * u(rng), 2 * u(rng), 2 * u(rng));
+      Eigen::Matrix<double, 7, 1> g;
+      const double d = gradient_of(x, g);
+      ASSERT_NEAR(d, hps::signedDistance(p, x), 1e-12);
+      if (const hps::Cone* c = std::get_if<hps::Cone>(&p))
+        behind_apex += (x - c->apex).dot(c->axis_dir) <
+                       -std::tan(c->half_angle) * (x - c->apex).cross(c->axis_dir).norm();
+      for (int j = 0; j < 7; ++j) {
+        if (j >= dof) {
+          EXPECT_EQ(g(j), 0);
+          continue;
+        }
+        const double h = 1e-6;
+        Eigen::Matrix<double, 7, 1> step = Eigen::Matrix<double, 7, 1>::Zero();
+        step(j) = h;
+        const double plus = hps::signedDistance(hps::applyParameterUpdate(p, step), x);
+        const double minus = hps::signedDistance(hps::applyParameterUpdate(p, -step), x);
+        EXPECT_NEAR(g(j), (plus - minus) / (2 * h), 1e-6) << "parameter " << j;
+      }
+    }
+  }
+  EXPECT_GT(behind_apex, 0); // the cone's apex branch was exercised
+}

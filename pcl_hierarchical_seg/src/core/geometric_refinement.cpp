@@ -28,9 +28,10 @@ struct LocalFrame
   }
 };
 
-/// The primitive moved by the parameter update delta (its first parameterCount() entries).
+} // namespace
+
 Primitive
-applyUpdate(const Primitive& p, const Vector7d& delta)
+applyParameterUpdate(const Primitive& p, const Eigen::Matrix<double, 7, 1>& delta)
 {
   struct Apply
   {
@@ -79,21 +80,132 @@ applyUpdate(const Primitive& p, const Vector7d& delta)
   return std::visit(Apply{ delta }, p);
 }
 
-/// Whether entry j of a type's update is an angle (unitless) rather than a length.
-bool
-isAngle(PrimitiveType type, int j)
+DistanceGradient::DistanceGradient(const Primitive& primitive) :
+  primitive_(primitive), type_(typeOf(primitive))
 {
-  switch (type) {
-  case PrimitiveType::Cylinder:
-    return j == 2 || j == 3;
-  case PrimitiveType::Cone:
-    return j >= 3 && j <= 5;
-  case PrimitiveType::Torus:
-    return j == 3 || j == 4;
-  default:
-    return false;
+  struct Axis
+  {
+    Eigen::Vector3d
+    operator()(const Plane& s) const
+    {
+      return s.normal;
+    }
+    Eigen::Vector3d
+    operator()(const Sphere&) const
+    {
+      return Eigen::Vector3d::UnitZ();
+    }
+    Eigen::Vector3d
+    operator()(const Cylinder& s) const
+    {
+      return s.axis_dir;
+    }
+    Eigen::Vector3d
+    operator()(const Cone& s) const
+    {
+      return s.axis_dir;
+    }
+    Eigen::Vector3d
+    operator()(const Torus& s) const
+    {
+      return s.axis_dir;
+    }
+  };
+  const LocalFrame f(std::visit(Axis{}, primitive));
+  e1_ = f.e1;
+  e2_ = f.e2;
+  if (const Cone* c = std::get_if<Cone>(&primitive)) {
+    sin_ = std::sin(c->half_angle);
+    cos_ = std::cos(c->half_angle);
   }
 }
+
+double
+DistanceGradient::operator()(const Eigen::Vector3d& p, Eigen::Matrix<double, 7, 1>& g) const
+{
+  // Each distance is that to the nearest point of a curve or surface that the parameters
+  // move; the nearest point's own position on it is stationary, so only how the parameters
+  // move that point counts (the envelope theorem). A turn of the axis by a towards e1 moves
+  // a vector x by -a (x . e1) axis to first order, as applyParameterUpdate's turn does.
+  g.setZero();
+  // The meridian of p about an axis: height h along it, distance rho from it, unit radial.
+  struct Meridian
+  {
+    double h, rho;
+    Eigen::Vector3d radial;
+  };
+  const auto meridian = [](const Eigen::Vector3d& v, const Eigen::Vector3d& axis) {
+    Meridian m;
+    m.h = v.dot(axis);
+    const Eigen::Vector3d r = v - m.h * axis;
+    m.rho = r.norm();
+    m.radial = m.rho > 0 ? Eigen::Vector3d(r / m.rho) : anyPerpendicular(axis);
+    return m;
+  };
+  switch (type_) {
+  case PrimitiveType::Plane:
+    return std::get<Plane>(primitive_).signedDistance(p);
+  case PrimitiveType::Sphere: {
+    const Sphere& s = std::get<Sphere>(primitive_);
+    const Eigen::Vector3d v = p - s.center;
+    const double len = v.norm();
+    if (len > 0)
+      g.head<3>() = -v / len;
+    g(3) = -1;
+    return len - s.radius;
+  }
+  case PrimitiveType::Cylinder: {
+    const Cylinder& s = std::get<Cylinder>(primitive_);
+    const Meridian m = meridian(p - s.axis_point, s.axis_dir);
+    g(0) = -m.radial.dot(e1_);
+    g(1) = -m.radial.dot(e2_);
+    g(2) = -m.h * m.radial.dot(e1_);
+    g(3) = -m.h * m.radial.dot(e2_);
+    g(4) = -1;
+    return m.rho - s.radius;
+  }
+  case PrimitiveType::Cone: {
+    const Cone& s = std::get<Cone>(primitive_);
+    const Eigen::Vector3d v = p - s.apex;
+    const Meridian m = meridian(v, s.axis_dir);
+    const double along = m.rho * sin_ + m.h * cos_;
+    if (along <= 0) { // behind the apex: the distance to the apex
+      const double len = v.norm();
+      if (len > 0)
+        g.head<3>() = -v / len;
+      return len;
+    }
+    g.head<3>() = -(cos_ * m.radial - sin_ * s.axis_dir);
+    g(3) = -along * m.radial.dot(e1_);
+    g(4) = -along * m.radial.dot(e2_);
+    g(5) = -along;
+    return m.rho * cos_ - m.h * sin_;
+  }
+  case PrimitiveType::Torus: {
+    const Torus& s = std::get<Torus>(primitive_);
+    const Meridian m = meridian(p - s.center, s.axis_dir);
+    // The nearer of the two points of the circular axis in p's meridian plane, chosen as
+    // Torus::signedDistance chooses it.
+    const double near = std::hypot(m.rho - s.major_radius, m.h);
+    const double far = std::hypot(m.rho + s.major_radius, m.h);
+    const double side =
+        std::abs(near - s.minor_radius) <= std::abs(far - s.minor_radius) ? 1 : -1;
+    const Eigen::Vector3d q = p - (s.center + side * s.major_radius * m.radial);
+    const double len = side > 0 ? near : far;
+    const Eigen::Vector3d n = len > 0 ? Eigen::Vector3d(q / len) : s.axis_dir;
+    g.head<3>() = -n;
+    const double tilt = side * s.major_radius * n.dot(s.axis_dir);
+    g(3) = tilt * m.radial.dot(e1_);
+    g(4) = tilt * m.radial.dot(e2_);
+    g(5) = -side * n.dot(m.radial);
+    g(6) = -1;
+    return len - s.minor_radius;
+  }
+  }
+  return 0;
+}
+
+namespace {
 
 /// Parameters that keep the primitive meaningful (positive radii, a proper cone angle).
 bool
@@ -173,35 +285,26 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
   Primitive current = primitive;
   double current_cost = cost(current);
   double lambda = 1e-3;
-  std::vector<double> r(rows.size());
-  Eigen::MatrixXd jac(rows.size(), dof);
   for (int iter = 0; iter < options.max_iterations; ++iter) {
-    const PrimitiveEvaluator at_current(current);
-    for (std::size_t k = 0; k < rows.size(); ++k)
-      r[k] = std::sqrt(points.weight(rows[k])) *
-             at_current.signedDistance(points.position(rows[k]));
-    // Forward differences with steps of 1e-5 of the extent (lengths) or of a radian. Smaller
-    // steps (1e-7 until the normals came from the primitives) leave round-off of about
-    // 1e-9 in the Jacobian, which differs with the input's scale and offset; on an
-    // ill-conditioned fit (a torus on a cylinder-like band) it grew to 1e-7 in the result
-    // and tipped a type choice (Models/Invariance: stepped_shaft scaled by 1000). The
-    // truncation error of the larger step is smooth in the input and only slows the
-    // convergence a little; the residual itself is always exact.
-    for (int j = 0; j < dof; ++j) {
-      const double h = isAngle(type, j) ? 1e-5 : 1e-5 * extent;
-      Vector7d delta = Vector7d::Zero();
-      delta(j) = h;
-      const Primitive moved = applyUpdate(current, delta);
-      const PrimitiveEvaluator at_moved(moved);
-      for (std::size_t k = 0; k < rows.size(); ++k)
-        jac(k, j) = (std::sqrt(points.weight(rows[k])) *
-                         at_moved.signedDistance(points.position(rows[k])) -
-                     r[k]) /
-                    h;
+    // The normal equations of the weighted residuals sqrt(w) d, from the analytic gradient
+    // (forward differences cost a distance per parameter and point, and their round-off
+    // depended on the input's scale and offset).
+    const DistanceGradient gradient_at(current);
+    Eigen::Matrix<double, 7, 7> normal_matrix = Eigen::Matrix<double, 7, 7>::Zero();
+    Vector7d gradient_sum = Vector7d::Zero();
+    Vector7d g;
+    for (std::size_t i : rows) {
+      const double d = gradient_at(points.position(i), g);
+      const double w = points.weight(i);
+      const Vector7d wg = w * g;
+      for (int a = 0; a < dof; ++a)
+        for (int b = 0; b <= a; ++b)
+          normal_matrix(a, b) += wg(a) * g(b);
+      gradient_sum += d * wg;
     }
-    const Eigen::Map<const Eigen::VectorXd> rv(r.data(), static_cast<Eigen::Index>(r.size()));
-    const Eigen::MatrixXd jtj = jac.transpose() * jac;
-    const Eigen::VectorXd jtr = jac.transpose() * rv;
+    const Eigen::MatrixXd lower = normal_matrix.topLeftCorner(dof, dof);
+    const Eigen::MatrixXd jtj = lower.selfadjointView<Eigen::Lower>();
+    const Eigen::VectorXd jtr = gradient_sum.head(dof);
     bool accepted = false;
     for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
       Eigen::MatrixXd damped = jtj;
@@ -209,7 +312,7 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
       const Eigen::VectorXd step = damped.ldlt().solve(-jtr);
       Vector7d delta = Vector7d::Zero();
       delta.head(dof) = step;
-      const Primitive candidate = applyUpdate(current, delta);
+      const Primitive candidate = applyParameterUpdate(current, delta);
       if (!step.allFinite() || !isValid(candidate)) {
         lambda *= 10;
         continue;
