@@ -186,8 +186,10 @@ DistanceGradient::operator()(const Eigen::Vector3d& p, Eigen::Matrix<double, 7, 
     const Meridian m = meridian(p - s.center, s.axis_dir);
     // The nearer of the two points of the circular axis in p's meridian plane, chosen as
     // Torus::signedDistance chooses it.
-    const double near = std::hypot(m.rho - s.major_radius, m.h);
-    const double far = std::hypot(m.rho + s.major_radius, m.h);
+    const double near =
+        std::sqrt((m.rho - s.major_radius) * (m.rho - s.major_radius) + m.h * m.h);
+    const double far =
+        std::sqrt((m.rho + s.major_radius) * (m.rho + s.major_radius) + m.h * m.h);
     const double side =
         std::abs(near - s.minor_radius) <= std::abs(far - s.minor_radius) ? 1 : -1;
     const Eigen::Vector3d q = p - (s.center + side * s.major_radius * m.radial);
@@ -297,13 +299,12 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
       const double d = gradient_at(points.position(i), g);
       const double w = points.weight(i);
       const Vector7d wg = w * g;
-      for (int a = 0; a < dof; ++a)
-        for (int b = 0; b <= a; ++b)
-          normal_matrix(a, b) += wg(a) * g(b);
+      // The whole fixed-size product: unrolled and vectorised, it costs less than a loop over
+      // the lower triangle of the type's own size.
+      normal_matrix.noalias() += wg * g.transpose();
       gradient_sum += d * wg;
     }
-    const Eigen::MatrixXd lower = normal_matrix.topLeftCorner(dof, dof);
-    const Eigen::MatrixXd jtj = lower.selfadjointView<Eigen::Lower>();
+    const Eigen::MatrixXd jtj = normal_matrix.topLeftCorner(dof, dof);
     const Eigen::VectorXd jtr = gradient_sum.head(dof);
     bool accepted = false;
     for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {

@@ -90,21 +90,20 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
         owner[gone] = keep;
         members[keep] = std::move(joined);
         members[gone].clear();
-        // The kept segment's neighbours: both lists, without the two.
-        for (const auto& [other, n] : around[gone])
-          if (other != keep)
-            around[keep][other] += n;
+        // The kept segment's neighbours: both lists, without the two. The lists are
+        // symmetric (U is), so only the gone segment's neighbours list it: walking every
+        // list instead cost a pass over all segments a join (70 % of a noisy 300k-point
+        // run, which joins thousands of fragments).
+        for (const auto& [other, n] : around[gone]) {
+          if (other == keep)
+            continue;
+          around[keep][other] += n;
+          auto& list = around[other];
+          list.erase(gone);
+          list[keep] += n;
+        }
         around[keep].erase(gone);
         around[gone].clear();
-        for (auto& list : around) {
-          const auto g = list.find(gone);
-          if (g != list.end()) {
-            const std::size_t n = g->second;
-            list.erase(g);
-            if (&list != &around[keep])
-              list[keep] += n;
-          }
-        }
         ++joins;
         changed = true;
         break;
