@@ -12,6 +12,7 @@ normal_weighting: gaussian_per_point  # uniform | gaussian_per_point | gaussian_
 splat_weights: false           # weight points by splat area (uneven sampling, section 4)
 sharpen_normals: true          # keep normals from blurring across sharp edges
 primitive_normal_passes: 1     # provisional segmentations whose primitives give the normals (0: off)
+provisional_points: 100000     # larger clouds: the provisional segmentations on a subsample of this many (0: all)
 
 # Algorithm 1: the cluster tree.
 primitives: [plane, sphere, cylinder, cone, torus]  # types the clustering may use (or: all)

@@ -45,6 +45,8 @@ const Field kFields[] = {
   { "sharpen_normals", &P::sharpen_normals, "keep normals from blurring across sharp edges" },
   { "primitive_normal_passes", &P::primitive_normal_passes,
     "provisional segmentations whose primitives give the normals (0: off)" },
+  { "provisional_points", &P::provisional_points,
+    "larger clouds: the provisional segmentations on a subsample of this many (0: all)" },
   { "primitives", &P::primitives,
     "types the clustering may use: plane sphere cylinder cone "
     "torus" },

@@ -1,14 +1,15 @@
 // The wide normals of noisy clouds (SegmentationParameters::k_normals_wide) in the pipeline:
 // switched on by the measured noise, off on clean clouds, and what they are for, a dense
 // noisy part that the k_normals normals shatter.
-#include <pcl_hierarchical_seg/core/segmentation_metrics.h>
-#include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
-#include <pcl_hierarchical_seg/generator/generator.h>
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+
+#include "pipeline_fixtures.h"
+
+using hps_test::framedGeometry;
+using hps_test::generatedPart;
 
 namespace {
 
@@ -24,19 +25,6 @@ meanAngleDeg(const std::vector<Eigen::Vector3d>& estimated,
   return sum / static_cast<double>(truth.size());
 }
 
-/// The per-point geometry of the pipeline (PCA normals, before any provisional pass).
-hps::PointGeometry
-geometryOf(const std::vector<Eigen::Vector3d>& positions,
-           const hps::SegmentationParameters& params)
-{
-  const hps::NormalisedFrame frame = hps::NormalisedFrame::of(positions);
-  std::vector<Eigen::Vector3d> framed(positions.size());
-  for (std::size_t i = 0; i < framed.size(); ++i)
-    framed[i] = frame.toFrame(positions[i]);
-  const hps::KnnTable table = hps::computeKnnTable(framed, hps::knnColumns(params));
-  return hps::computePointGeometry(std::move(framed), frame, table, params);
-}
-
 /// The geometry with the wide normals off and on (k_normals_wide 0 and 40).
 struct OffAndOn
 {
@@ -49,23 +37,14 @@ geometriesOf(const std::vector<Eigen::Vector3d>& positions)
   hps::SegmentationParameters off, on;
   off.k_normals_wide = 0;
   on.k_normals_wide = 40;
-  return { geometryOf(positions, off), geometryOf(positions, on) };
-}
-
-hps::generator::GeneratedModel
-part(const char* name, std::size_t points, double noise)
-{
-  hps::generator::GeneratorOptions options;
-  options.points = points;
-  options.noise = noise;
-  return hps::generator::generateModel(name, options);
+  return { framedGeometry(positions, off), framedGeometry(positions, on) };
 }
 
 } // namespace
 
 TEST(WideNormals, OnANoisyCloudTheyAreCloserToTheTruth)
 {
-  const auto m = part("plate_holes", 30000, 0.002);
+  const auto m = generatedPart("plate_holes", 30000, 0.002);
   const OffAndOn g = geometriesOf(m.points.positions);
   const hps::PointGeometry &a = g.off, &b = g.on;
   const double error_a = meanAngleDeg(a.data.normals, m.points.normals);
@@ -81,7 +60,7 @@ TEST(WideNormals, OnANoisyCloudTheyAreCloserToTheTruth)
 
 TEST(WideNormals, OnACleanCloudNothingChanges)
 {
-  const auto m = part("cup_socket", 20000, 0.0);
+  const auto m = generatedPart("cup_socket", 20000, 0.0);
   const OffAndOn g = geometriesOf(m.points.positions);
   const hps::PointGeometry &a = g.off, &b = g.on;
   EXPECT_LT(a.noise_level, hps::kWideNormalsMinNoise * a.spacing);
@@ -94,14 +73,13 @@ TEST(WideNormals, OnACleanCloudNothingChanges)
 // of plate_holes (20 segments for 10, measured); the wide normals keep them whole.
 TEST(WideNormals, ADenseNoisyPartKeepsItsHoleWalls)
 {
-  const auto m = part("plate_holes", 100000, 0.002);
+  const auto m = generatedPart("plate_holes", 100000, 0.002);
   hps::SegmentationParameters off, on;
   off.k_normals_wide = 0;
   on.k_normals_wide = 40;
-  const hps::PipelineResult a = hps::runSegmentationPipeline(m.points.positions, off);
-  const hps::PipelineResult b = hps::runSegmentationPipeline(m.points.positions, on);
-  const double miou_a = hps::labellingAgreement(m.labels, a.segmentation.labels);
-  const double miou_b = hps::labellingAgreement(m.labels, b.segmentation.labels);
+  const hps_test::TwoRuns r = hps_test::runBoth(m, off, on);
+  const hps::PipelineResult &a = r.a, &b = r.b;
+  const double miou_a = r.miou_a, miou_b = r.miou_b;
   const std::size_t truth = m.patches.size();
   std::printf("[plate_holes, 100k, 0.2 %% noise] %zu true segments; k 20 normals: %zu "
               "segments, mIoU %.3f; wide normals: %zu, %.3f\n",

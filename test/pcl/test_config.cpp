@@ -30,6 +30,7 @@ unusualParameters()
   p.splat_weights = !p.splat_weights;
   p.sharpen_normals = !p.sharpen_normals;
   p.primitive_normal_passes = 2;
+  p.provisional_points = 12345;
   p.primitives =
       hps::maskOf(hps::PrimitiveType::Plane) | hps::maskOf(hps::PrimitiveType::Torus);
   p.cost_floor = 3.3e-7;

@@ -526,6 +526,13 @@ TEST(HierarchicalPrimitiveSegmentation, RefusesBadInputWithoutCrashing)
             std::string::npos);
   expectRefused(seg, "refinement_margin");
   seg.setRefinementMargin(1);
+  testing::internal::CaptureStderr();
+  seg.setProvisionalPoints(1);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("setProvisionalPoints"),
+            std::string::npos);
+  expectRefused(seg, "provisional_points");
+  seg.setProvisionalPoints(100000);
+  EXPECT_EQ(seg.getProvisionalPoints(), 100000u);
   seg.setCutMethod(hps::CutMethod::SegmentCount);
   expectRefused(seg, "segment_count");
   seg.setCutMethod(hps::CutMethod::InlierTest);

@@ -224,6 +224,20 @@ public:
   {
     return params_.primitive_normal_passes;
   }
+  /// Clouds of more points than this make their provisional segmentations on an even
+  /// subsample of this many, spread back and refined on every point
+  /// (hps::SegmentationParameters::provisional_points; default 100,000; 0: every point).
+  void
+  setProvisionalPoints(std::size_t points)
+  {
+    setParameter(&hps::SegmentationParameters::provisional_points, points,
+                 "setProvisionalPoints");
+  }
+  std::size_t
+  getProvisionalPoints() const
+  {
+    return params_.provisional_points;
+  }
   /// Algorithm 2 on the cut segments.
   void
   setRefinement(bool on)

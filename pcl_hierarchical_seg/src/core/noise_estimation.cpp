@@ -1,5 +1,6 @@
 #include <pcl_hierarchical_seg/core/linear_algebra.h>
 #include <pcl_hierarchical_seg/core/noise_estimation.h>
+#include <pcl_hierarchical_seg/core/spatial_order.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -76,6 +77,46 @@ noiseLevel(const std::vector<double>& quadric_residuals)
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
+}
+
+double
+denseNoiseLevel(const std::vector<Eigen::Vector3d>& positions,
+                const std::vector<Eigen::Vector3d>& normals, double noise, double spacing,
+                std::size_t k, std::size_t k_spacing, int threads)
+{
+  requireNormals(normals, positions.size(), "denseNoiseLevel");
+  // A few rounds: the level measured on the subsample is higher (less of the noise is
+  // fitted), so the subsample may need to be sparser again.
+  constexpr int kRounds = 3;
+  constexpr std::size_t kMinPoints = 2000;
+  const double measured = noise;
+  std::vector<PointIndex> order;
+  double stride = 1;
+  for (int round = 0; round < kRounds; ++round) {
+    const double ratio = spacing > 0 ? noise / spacing : 0;
+    if (!(ratio > kDenseNoiseRatio))
+      break;
+    // The spacing of a surface grows as the square root of the stride.
+    stride = std::ceil(stride * (ratio / kDenseNoiseRatio) * (ratio / kDenseNoiseRatio));
+    if (positions.size() / static_cast<std::size_t>(stride) < kMinPoints)
+      break;
+    if (order.empty())
+      order = mortonOrder(positions);
+    std::vector<Eigen::Vector3d> sub_positions, sub_normals;
+    for (std::size_t j = 0; j < order.size(); j += static_cast<std::size_t>(stride)) {
+      sub_positions.push_back(positions[order[j]]);
+      sub_normals.push_back(normals[order[j]]);
+    }
+    const KnnTable table = computeKnnTable(sub_positions, std::max(k, k_spacing), threads);
+    std::vector<double> d(sub_positions.size());
+    const std::size_t col = table.columnsFor(k_spacing) - 1;
+    for (std::size_t i = 0; i < d.size(); ++i)
+      d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[col]));
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    spacing = d[d.size() / 2];
+    noise = noiseLevel(quadricResiduals(sub_positions, sub_normals, table, k, threads));
+  }
+  return std::max(noise, measured);
 }
 
 } // namespace hps

@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/core/geometry_subsample.h>
 #include <pcl_hierarchical_seg/core/inlier_test.h>
 #include <pcl_hierarchical_seg/core/noise_estimation.h>
 #include <pcl_hierarchical_seg/core/normal_orientation.h>
@@ -80,6 +81,8 @@ validateParameters(const SegmentationParameters& p)
   if (p.primitive_normal_passes < 0 || p.primitive_normal_passes > kMaxPrimitiveNormalPasses)
     fail("primitive_normal_passes must be in [0, " + std::to_string(kMaxPrimitiveNormalPasses) +
          "]");
+  if (p.provisional_points == 1)
+    fail("provisional_points must be 0 (all points) or at least 2");
 }
 
 std::size_t
@@ -87,6 +90,58 @@ knnColumns(const SegmentationParameters& params)
 {
   return std::max(params.k_graph, params.k_normals);
 }
+
+namespace {
+
+SegmentFitOptions
+segmentFitOptions(const SegmentationParameters& params)
+{
+  SegmentFitOptions fit;
+  fit.primitives = params.primitives;
+  fit.selection.residual_floor = params.cost_floor;
+  fit.geometric_refinement = params.geometric_polish;
+  return fit;
+}
+
+BoundaryRefinementOptions
+refinementOptions(const SegmentationParameters& params)
+{
+  BoundaryRefinementOptions ro;
+  ro.max_rounds = params.refine ? params.refinement_rounds : 0;
+  ro.fit = segmentFitOptions(params);
+  // Each round's primitives polished as the reported ones are: a closed form fitted to a
+  // noisy fillet or a thin band misplaces the boundary by its own error (clean generator
+  // parts 0.983 -> 0.993 mIoU, Fit4CAD 0.767 -> 0.782; docs/SEGMENTATION.md).
+  ro.fit.geometric_refinement = params.geometric_polish;
+  ro.margin_factor = params.refinement_margin;
+  ro.threads = params.threads;
+  // Algorithm 2, with fragments (segments too small to be a feature) dissolved into their
+  // neighbours.
+  ro.min_segment_points = params.min_segment_points;
+  return ro;
+}
+
+/// The provisional segmentation of a large cloud: made on an even subsample, its labels
+/// spread to every point through U, then Algorithm 2 on every point moves the boundaries,
+/// blurred by the subsample's coarser spacing, to the nearest primitive.
+Segmentation
+subsampledProvisionalSegmentation(const PointGeometry& g,
+                                  const SegmentationParameters& provisional,
+                                  const std::function<void(std::size_t, std::size_t)>& progress)
+{
+  const GeometrySubsample sub = subsampleGeometry(g, provisional.provisional_points,
+                                                  provisional.k_graph, provisional.threads);
+  const ClusterTree tree = clusterPoints(sub.geometry, provisional, progress);
+  const Segmentation coarse = segmentTree(tree, sub.geometry, provisional);
+  std::vector<std::uint32_t> labels = spreadLabels(g.graph, sub.chosen, coarse.labels);
+  BoundaryRefinementOptions ro = refinementOptions(provisional);
+  ro.max_rounds = std::max(ro.max_rounds, 1);
+  refineBoundaries(g.data, g.graph, labels, ro);
+  return makeSegmentation(g.data, labels, segmentFitOptions(provisional), 1.0, {},
+                          provisional.threads);
+}
+
+} // namespace
 
 PointGeometry
 computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
@@ -178,6 +233,12 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   g.quadric_residuals = quadricResiduals(g.data.positions, g.data.normals, table,
                                          table.columnsFor(params.k_normals), params.threads);
   g.noise_level = noiseLevel(g.quadric_residuals);
+  // On a dense noisy cloud the k_normals neighbourhoods are too small for the noise and the
+  // quadrics follow it: measured again on a subsample sparse enough (at 300,000 points with
+  // 0.2 % noise a single plane fell into 1,041 segments at half the true level).
+  g.noise_level = denseNoiseLevel(g.data.positions, g.data.normals, g.noise_level, g.spacing,
+                                  table.columnsFor(params.k_normals),
+                                  table.columnsFor(params.k_graph), params.threads);
 
   CurvatureEstimationParams cp;
   cp.k = table.columnsFor(params.k_normals);
@@ -219,12 +280,18 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   };
   report(0, 0.0);
   for (int pass = 0; pass < params.primitive_normal_passes; ++pass) {
-    const ClusterTree tree =
-        clusterPoints(g, provisional, [&](std::size_t done, std::size_t all) {
-          report(pass, all ? 0.6 * static_cast<double>(done) / static_cast<double>(all) : 0.6);
-        });
+    const auto clustering_progress = [&](std::size_t done, std::size_t all) {
+      report(pass, all ? 0.6 * static_cast<double>(done) / static_cast<double>(all) : 0.6);
+    };
+    Segmentation seg;
+    if (params.provisional_points > 0 && g.data.size() > params.provisional_points) {
+      seg = subsampledProvisionalSegmentation(g, provisional, clustering_progress);
+    } else {
+      const ClusterTree tree = clusterPoints(g, provisional, clustering_progress);
+      report(pass, 0.6);
+      seg = segmentTree(tree, g, provisional);
+    }
     report(pass, 0.6);
-    const Segmentation seg = segmentTree(tree, g, provisional);
     // Three noise levels keep the points a face's primitive describes and leave those
     // across a blurred edge or off the surface with their own normals; on clean data the
     // noise level is near round-off, so a twentieth of the spacing (as for superpoints)
@@ -275,10 +342,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   StageTimings local;
   StageTimings& t = timings ? *timings : local;
   auto clock = std::chrono::steady_clock::now();
-  SegmentFitOptions fit;
-  fit.primitives = params.primitives;
-  fit.selection.residual_floor = params.cost_floor;
-  fit.geometric_refinement = params.geometric_polish;
+  const SegmentFitOptions fit = segmentFitOptions(params);
   InlierTestOptions test;
   test.noise_level = params.noise_level > 0 ? params.noise_level : geometry.noise_level;
   test.distance_factor = params.distance_factor;
@@ -307,18 +371,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   }
   std::vector<std::uint32_t> labels = labelsOfCut(tree, cut);
   const std::vector<std::uint32_t> cut_labels = labels;
-  BoundaryRefinementOptions ro;
-  ro.max_rounds = params.refine ? params.refinement_rounds : 0;
-  ro.fit = fit;
-  // Each round's primitives polished as the reported ones are: a closed form fitted to a
-  // noisy fillet or a thin band misplaces the boundary by its own error (clean generator
-  // parts 0.983 -> 0.993 mIoU, Fit4CAD 0.767 -> 0.782; docs/SEGMENTATION.md).
-  ro.fit.geometric_refinement = params.geometric_polish;
-  ro.margin_factor = params.refinement_margin;
-  ro.threads = params.threads;
-  // Algorithm 2, with fragments (segments too small to be a feature) dissolved into their
-  // neighbours.
-  ro.min_segment_points = params.min_segment_points;
+  const BoundaryRefinementOptions ro = refinementOptions(params);
   const auto refine = [&]() { refineBoundaries(geometry.data, geometry.graph, labels, ro); };
   const bool joins = params.cut == CutMethod::InlierTest && params.merge_neighbours;
   if (joins && test.noise_level < params.refine_first_max_noise) {

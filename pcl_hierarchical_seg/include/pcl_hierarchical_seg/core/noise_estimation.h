@@ -32,4 +32,22 @@ quadricResiduals(const std::vector<Eigen::Vector3d>& positions,
 double
 noiseLevel(const std::vector<double>& quadric_residuals);
 
+/// The noise-to-spacing ratio up to which noiseLevel() of k = 20 neighbourhoods is measured
+/// at its level: above it the neighbourhood is too small for the noise, and the quadric
+/// follows it (a noisy plane of 0.2 % noise: 0.0018 at 30,000 points, ratio 0.31; 0.0011 at
+/// 300,000, ratio 0.44, half the truth).
+constexpr double kDenseNoiseRatio = 0.36;
+
+/// The noise level of a cloud measured on neighbourhoods wide enough for it: while the level
+/// exceeds kDenseNoiseRatio of the spacing, it is measured again on an even subsample (a
+/// Z-order stride) whose spacing is that much wider, with the points' own normals. On a
+/// cloud at or under the ratio, `noise` is returned as it is.
+/// \param noise, spacing the level measured on every point and the spacing (median distance
+///        to the k_spacing-th neighbour), both in the units of `positions`
+/// \param k neighbours of a quadric fit (as for `noise`); \param k_spacing as for `spacing`
+double
+denseNoiseLevel(const std::vector<Eigen::Vector3d>& positions,
+                const std::vector<Eigen::Vector3d>& normals, double noise, double spacing,
+                std::size_t k, std::size_t k_spacing, int threads = 0);
+
 } // namespace hps

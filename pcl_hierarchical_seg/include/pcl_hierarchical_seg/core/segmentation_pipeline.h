@@ -69,6 +69,11 @@ struct SegmentationParameters
   /// its segment's primitive that primitive's normal. Not applied to given normals. 0: off
   /// (half the time of clustering and cut; docs/SEGMENTATION.md).
   int primitive_normal_passes = 1;
+  /// The provisional segmentations of a cloud of more points than this run on an even
+  /// subsample of this many (geometry_subsample.h), their labels spread back to every point
+  /// and refined there by the nearest primitive; 0: on every point. At 1M points the pass
+  /// takes a fifth of its time on every point, with the same segments (docs/SPEED.md).
+  std::size_t provisional_points = 100000;
 
   // Algorithm 1.
   PrimitiveMask primitives = kAllPrimitives;

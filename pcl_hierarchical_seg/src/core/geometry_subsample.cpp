@@ -1,0 +1,99 @@
+#include <pcl_hierarchical_seg/core/geometry_subsample.h>
+#include <pcl_hierarchical_seg/core/segmentation.h>
+#include <pcl_hierarchical_seg/core/spatial_order.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hps {
+
+namespace {
+
+template <typename T>
+std::vector<T>
+pick(const std::vector<T>& all, const std::vector<PointIndex>& chosen)
+{
+  std::vector<T> out;
+  if (all.empty())
+    return out;
+  out.reserve(chosen.size());
+  for (PointIndex i : chosen)
+    out.push_back(all[i]);
+  return out;
+}
+
+} // namespace
+
+GeometrySubsample
+subsampleGeometry(const PointGeometry& geometry, std::size_t max_points, std::size_t k_graph,
+                  int threads)
+{
+  const std::size_t n = geometry.data.size();
+  if (n == 0)
+    throw std::invalid_argument("subsampleGeometry: the cloud is empty");
+  if (max_points < 2)
+    throw std::invalid_argument("subsampleGeometry: max_points must be at least 2");
+  GeometrySubsample sub;
+  const std::size_t stride = (n + max_points - 1) / max_points;
+  const std::vector<PointIndex> order = mortonOrder(geometry.data.positions);
+  for (std::size_t j = 0; j < n; j += stride)
+    sub.chosen.push_back(order[j]);
+  std::sort(sub.chosen.begin(), sub.chosen.end());
+
+  PointGeometry& s = sub.geometry;
+  s.frame = geometry.frame;
+  s.data.positions = pick(geometry.data.positions, sub.chosen);
+  s.data.normals = pick(geometry.data.normals, sub.chosen);
+  s.data.weights = pick(geometry.data.weights, sub.chosen);
+  s.data.curvatures = pick(geometry.data.curvatures, sub.chosen);
+  s.plane_residuals = pick(geometry.plane_residuals, sub.chosen);
+  s.quadric_residuals = pick(geometry.quadric_residuals, sub.chosen);
+  s.noise_level = geometry.noise_level;
+  s.normals_estimated = geometry.normals_estimated;
+
+  const KnnTable table = computeKnnTable(s.data.positions, k_graph, threads);
+  const std::size_t columns = table.columnsFor(k_graph);
+  s.graph = symmetricKnnGraph(table, columns);
+  // The spacing as computePointGeometry measures it: the median distance to the k_graph-th
+  // neighbour, here among the subsample's points.
+  std::vector<double> d(s.data.size());
+  for (std::size_t i = 0; i < d.size(); ++i)
+    d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[columns - 1]));
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  s.spacing = d[d.size() / 2];
+  return sub;
+}
+
+std::vector<std::uint32_t>
+spreadLabels(const NeighbourGraph& graph, const std::vector<PointIndex>& chosen,
+             const std::vector<std::uint32_t>& chosen_labels)
+{
+  if (chosen.size() != chosen_labels.size())
+    throw std::invalid_argument("spreadLabels: one label per chosen point is needed");
+  std::vector<std::uint32_t> labels(graph.size(), kUnlabelled);
+  // Breadth-first from every labelled chosen point at once: the queue holds each hop
+  // distance's points in the order of `chosen`, so the first to reach a point is the
+  // nearest, ties to the earliest.
+  std::vector<PointIndex> queue;
+  queue.reserve(graph.size());
+  for (std::size_t s = 0; s < chosen.size(); ++s) {
+    if (chosen[s] >= graph.size())
+      throw std::invalid_argument("spreadLabels: a chosen point is not in the graph");
+    if (chosen_labels[s] != kUnlabelled && labels[chosen[s]] == kUnlabelled) {
+      labels[chosen[s]] = chosen_labels[s];
+      queue.push_back(chosen[s]);
+    }
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const PointIndex p = queue[head];
+    for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
+      if (labels[*q] == kUnlabelled) {
+        labels[*q] = labels[p];
+        queue.push_back(*q);
+      }
+  }
+  return labels;
+}
+
+} // namespace hps

@@ -1,0 +1,79 @@
+// The noise level (core/noise_estimation.h): on a dense noisy cloud the k = 20 quadrics follow
+// the noise and measure too little of it; denseNoiseLevel measures it again on a subsample.
+#include <pcl_hierarchical_seg/core/noise_estimation.h>
+#include <pcl_hierarchical_seg/core/normal_estimation.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace {
+
+struct NoisyPlane
+{
+  std::vector<Eigen::Vector3d> positions, normals;
+};
+
+/// n points uniform on the unit square z = 0, with Gaussian noise of sigma along z.
+NoisyPlane
+noisyPlane(std::size_t n, double sigma, std::uint64_t seed)
+{
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> g(0, sigma);
+  NoisyPlane p;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.positions.emplace_back(u(rng), u(rng), g(rng));
+    p.normals.emplace_back(0, 0, 1);
+  }
+  return p;
+}
+
+struct Measured
+{
+  double noise, spacing, dense;
+};
+
+Measured
+measure(const NoisyPlane& p)
+{
+  const hps::KnnTable table = hps::computeKnnTable(p.positions, 20);
+  // PCA normals, as the pipeline has them: they tilt towards the noise as well.
+  hps::NormalEstimationParams np;
+  np.k = 20;
+  const std::vector<Eigen::Vector3d> normals =
+      hps::estimateNormals(p.positions, table, np).normals;
+  Measured m;
+  m.noise = hps::noiseLevel(hps::quadricResiduals(p.positions, normals, table, 20));
+  std::vector<double> d(p.positions.size());
+  for (std::size_t i = 0; i < d.size(); ++i)
+    d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[9]));
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  m.spacing = d[d.size() / 2];
+  m.dense = hps::denseNoiseLevel(p.positions, normals, m.noise, m.spacing, 20, 10);
+  return m;
+}
+
+} // namespace
+
+TEST(NoiseEstimation, ADenseNoisyCloudIsMeasuredOnASparserSubsample)
+{
+  const double sigma = 0.004;
+  const Measured dense = measure(noisyPlane(100000, sigma, 5)); // spacing ~ sigma
+  std::printf("[100k points, sigma %.4f] spacing %.4f; k 20 quadrics %.4f; subsampled %.4f\n",
+              sigma, dense.spacing, dense.noise, dense.dense);
+  EXPECT_LT(dense.noise, 0.8 * sigma); // the bias this is for
+  EXPECT_GT(dense.noise, hps::kDenseNoiseRatio * dense.spacing);
+  EXPECT_NEAR(dense.dense, sigma, 0.12 * sigma);
+
+  // A cloud sparse enough for its noise keeps its level exactly.
+  const Measured sparse = measure(noisyPlane(10000, 0.002, 6));
+  std::printf("[10k points, sigma 0.0020] spacing %.4f; k 20 quadrics %.4f; subsampled %.4f\n",
+              sparse.spacing, sparse.noise, sparse.dense);
+  EXPECT_LT(sparse.noise, hps::kDenseNoiseRatio * sparse.spacing);
+  EXPECT_EQ(sparse.dense, sparse.noise);
+  EXPECT_NEAR(sparse.noise, 0.002, 0.2 * 0.002);
+}
