@@ -502,6 +502,11 @@ main(int argc, char** argv)
   print_info(" points without a segment]\n");
   if (verbose) {
     printTimings(seg.getTimings());
+    print_info("  measured on the cloud (fractions of the diagonal): noise level ");
+    value("%.3g", seg.getPointGeometry().noise_level);
+    print_info(", point spacing ");
+    value("%.3g", seg.getPointGeometry().spacing);
+    print_info("\n");
     for (std::size_t s = 0; s < clusters.size(); ++s) {
       const pcl::SegmentPrimitive& p = seg.getSegmentPrimitives()[s];
       print_info("  segment %zu: ", s);
@@ -526,6 +531,8 @@ main(int argc, char** argv)
       doc.input.valid_points = seg.getTreePointIndices().size();
       doc.input.normals = use_normals ? "from file" : "estimated";
       doc.input.bbox_diagonal = seg.getFrame().scale;
+      doc.input.noise_level = seg.getPointGeometry().noise_level;
+      doc.input.point_spacing = seg.getPointGeometry().spacing;
       doc.segments = hps::segmentRecords(seg, *cloud.points, clusters);
       doc.parameters = params;
       doc.timings = seg.getTimings();

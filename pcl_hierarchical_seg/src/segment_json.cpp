@@ -412,7 +412,9 @@ segmentsToJson(const SegmentsDocument& document, int indent)
                    { "points", document.input.points },
                    { "valid_points", document.input.valid_points },
                    { "normals", document.input.normals },
-                   { "bbox_diagonal", document.input.bbox_diagonal } };
+                   { "bbox_diagonal", document.input.bbox_diagonal },
+                   { "noise_level", document.input.noise_level },
+                   { "point_spacing", document.input.point_spacing } };
   Json segments = Json::array();
   for (const SegmentRecord& s : document.segments) {
     Json j = Json::object();
@@ -448,6 +450,11 @@ segmentsFromJson(const std::string& json, const std::string& source)
   out.input.valid_points = r.count(input, "valid_points", "input");
   out.input.normals = r.string(input, "normals", "input");
   out.input.bbox_diagonal = r.number(input, "bbox_diagonal", "input");
+  // Recorded since 2026-12-22: files written before lack them.
+  if (input.contains("noise_level"))
+    out.input.noise_level = r.number(input, "noise_level", "input");
+  if (input.contains("point_spacing"))
+    out.input.point_spacing = r.number(input, "point_spacing", "input");
 
   const Json& segments = r.array(doc, "segments", "");
   for (std::size_t i = 0; i < segments.size(); ++i) {

@@ -42,8 +42,7 @@ usesFileNormals(const LoadedCloud& cloud, bool estimate_normals)
 std::size_t
 minimumValidPoints(const SegmentationParameters& params)
 {
-  return std::max(pcl::HierarchicalSegmentationState::kMinimumPoints,
-                  knnColumns(params) + 1);
+  return std::max(pcl::HierarchicalSegmentationState::kMinimumPoints, knnColumns(params) + 1);
 }
 
 void
@@ -198,6 +197,8 @@ runSegmentationJob(const LoadedCloud& cloud, const SegmentationParameters& param
       doc.input.valid_points = summary.valid_points;
       doc.input.normals = summary.normals_from_file ? "from file" : "estimated";
       doc.input.bbox_diagonal = seg.getFrame().scale;
+      doc.input.noise_level = seg.getPointGeometry().noise_level;
+      doc.input.point_spacing = seg.getPointGeometry().spacing;
       doc.segments = segmentRecords(seg, *cloud.points, clusters);
       doc.parameters = params;
       doc.timings = summary.timings;

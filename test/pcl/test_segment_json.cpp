@@ -38,7 +38,8 @@ SegmentsDocument
 exampleDocument()
 {
   SegmentsDocument doc;
-  doc.input = { "scans/part one.pcd", 1234, 1200, "estimated", 141.42135623730951 };
+  doc.input = { "scans/part one.pcd", 1234,      1200,  "estimated",
+                141.42135623730951,   1.0 / 3e3, 2.5e-3 };
   const auto primitives = examplePrimitives();
   for (std::size_t i = 0; i < primitives.size(); ++i)
     doc.segments.push_back(hps::makeSegmentRecord(
@@ -76,6 +77,8 @@ expectSameDocument(const SegmentsDocument& a, const SegmentsDocument& b)
   EXPECT_EQ(a.input.valid_points, b.input.valid_points);
   EXPECT_EQ(a.input.normals, b.input.normals);
   EXPECT_EQ(a.input.bbox_diagonal, b.input.bbox_diagonal);
+  EXPECT_EQ(a.input.noise_level, b.input.noise_level);
+  EXPECT_EQ(a.input.point_spacing, b.input.point_spacing);
   ASSERT_EQ(a.segments.size(), b.segments.size());
   for (std::size_t i = 0; i < a.segments.size(); ++i) {
     const hps::SegmentRecord& s = a.segments[i];
@@ -150,6 +153,14 @@ TEST(SegmentJson, RoundTrip)
   hps::writeSegmentsJson(dir.file("s.json"), doc);
   expectSameDocument(hps::readSegmentsJson(dir.file("s.json")), doc);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{ "s.json" });
+  // A file written before the measured noise and spacing were recorded still reads.
+  nlohmann::ordered_json older = nlohmann::ordered_json::parse(hps::segmentsToJson(doc));
+  older["input"].erase("noise_level");
+  older["input"].erase("point_spacing");
+  const SegmentsDocument read = hps::segmentsFromJson(older.dump(), "older.json");
+  EXPECT_EQ(read.input.noise_level, 0);
+  EXPECT_EQ(read.input.point_spacing, 0);
+  EXPECT_EQ(read.input.bbox_diagonal, doc.input.bbox_diagonal);
 }
 
 TEST(SegmentJson, DocumentLayout)

@@ -60,6 +60,11 @@ TEST(SegmentationJob, WritesEveryOutputAndSummarises)
   const hps::SegmentsDocument doc = hps::readSegmentsJson(outputs.segments_json);
   EXPECT_EQ(doc.input.path, "in/box.pcd");
   EXPECT_EQ(doc.input.normals, "from file");
+  // The measured spacing, relative to the diagonal: 1,500 points on a box, well under a tenth.
+  EXPECT_GT(doc.input.point_spacing, 1e-3);
+  EXPECT_LT(doc.input.point_spacing, 0.1);
+  EXPECT_GE(doc.input.noise_level, 0);
+  EXPECT_LT(doc.input.noise_level, doc.input.point_spacing);
   EXPECT_EQ(doc.segments.size(), s.segments);
   EXPECT_EQ(hps::readTreeJson(outputs.tree_json).point_count, 1500u);
   EXPECT_EQ(hps::loadCloud(outputs.labelled_cloud).points->size(), 1500u);

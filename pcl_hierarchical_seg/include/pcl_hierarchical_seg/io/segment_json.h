@@ -87,6 +87,11 @@ struct InputRecord
   std::size_t valid_points = 0; ///< points with finite coordinates (and normal, when used)
   std::string normals;          ///< "estimated" or "from file"
   double bbox_diagonal = 0;     ///< of the segmented points, input units
+  /// As measured on the cloud, relative to bbox_diagonal: the noise level the inlier test
+  /// scales with (when parameters.noise_level is 0) and the point spacing (median distance to
+  /// the k_graph-th neighbour). 0 in files written before they were recorded.
+  double noise_level = 0;
+  double point_spacing = 0;
 };
 
 /// The whole SEGMENTS.json.
