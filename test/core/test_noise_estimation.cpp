@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <random>
 
+#include "pipeline_fixtures.h"
+
 namespace {
 
 struct NoisyPlane
@@ -76,4 +78,18 @@ TEST(NoiseEstimation, ADenseNoisyCloudIsMeasuredOnASparserSubsample)
   EXPECT_LT(sparse.noise, hps::kDenseNoiseRatio * sparse.spacing);
   EXPECT_EQ(sparse.dense, sparse.noise);
   EXPECT_NEAR(sparse.noise, 0.002, 0.2 * 0.002);
+}
+
+// In the pipeline: a plane sampled so densely that its noise approaches the spacing (100,000
+// points, 0.35 % of the diagonal) fell into 360 segments when the noise was measured on
+// every point (the inlier test, at 4 measured noise levels, refused the plane itself).
+TEST(NoiseEstimation, ADenseNoisyPlaneIsOneSegment)
+{
+  const auto m = hps_test::generatedPart("single_plane", 100000, 0.0035);
+  const hps::PipelineResult r = hps::runSegmentationPipeline(m.points.positions, {});
+  std::printf("[single_plane, 100k, 0.35 %% noise] noise level %.5f (true 0.0035), spacing "
+              "%.5f, %zu segments\n",
+              r.geometry.noise_level, r.geometry.spacing, r.segmentation.segments.size());
+  EXPECT_NEAR(r.geometry.noise_level, 0.0035, 0.15 * 0.0035);
+  EXPECT_EQ(r.segmentation.segments.size(), 1u);
 }
