@@ -252,6 +252,19 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   return g;
 }
 
+int
+provisionalPassCount(const PointGeometry& g, const SegmentationParameters& params)
+{
+  if (!g.normals_estimated || params.primitive_normal_passes == 0)
+    return 0;
+  // A dense noisy cloud takes one pass more: there the PCA normals are far from the truth,
+  // and the first pass's primitives give the second a tree much nearer it (four noisy parts
+  // at 300,000 points: 0.611 -> 0.678 mIoU).
+  const bool dense_noise = g.noise_level > kDenseNoiseRatio * g.spacing;
+  return std::min(kMaxPrimitiveNormalPasses,
+                  params.primitive_normal_passes + (dense_noise ? 1 : 0));
+}
+
 void
 adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters& params,
                                  StageTimings* timings,
@@ -271,7 +284,8 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   // Fit4CAD nothing (0.780 against 0.781), and a clean flange's bore came out in two halves
   // (0.884 against 0.994); docs/SEGMENTATION.md "A margin in Algorithm 2".
   provisional.refinement_margin = 0;
-  const double passes = params.primitive_normal_passes;
+  const int pass_count = provisionalPassCount(g, params);
+  const double passes = pass_count;
   // Reported from 0 to 1, each pass's clustering as its first 60 % (about its share of the
   // time at 1M).
   const auto report = [&](int pass, double fraction) {
@@ -279,7 +293,7 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
       progress((pass + fraction) / passes);
   };
   report(0, 0.0);
-  for (int pass = 0; pass < params.primitive_normal_passes; ++pass) {
+  for (int pass = 0; pass < pass_count; ++pass) {
     const auto clustering_progress = [&](std::size_t done, std::size_t all) {
       report(pass, all ? 0.6 * static_cast<double>(done) / static_cast<double>(all) : 0.6);
     };

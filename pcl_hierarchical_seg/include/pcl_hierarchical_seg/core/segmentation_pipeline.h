@@ -66,7 +66,8 @@ struct SegmentationParameters
   /// Provisional segmentations whose primitives replace the estimated normals
   /// (primitive_normals.h) before the tree is built: each pass builds a tree, cuts it by the
   /// inlier test whatever `cut` says, and gives every point that lies within 3 noise levels of
-  /// its segment's primitive that primitive's normal. Not applied to given normals. 0: off
+  /// its segment's primitive that primitive's normal; a dense noisy cloud gets one pass more
+  /// (provisionalPassCount). Not applied to given normals. 0: off
   /// (half the time of clustering and cut; docs/SEGMENTATION.md).
   int primitive_normal_passes = 1;
   /// The provisional segmentations of a cloud of more points than this run on an even
@@ -190,8 +191,15 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                      const std::vector<Eigen::Vector3d>* input_normals = nullptr,
                      StageTimings* timings = nullptr, const KnnSearch& wide_search = {});
 
+/// How many provisional segmentations adoptProvisionalPrimitiveNormals makes: none for given
+/// normals or primitive_normal_passes 0; otherwise primitive_normal_passes, and one more on a
+/// dense noisy cloud (noise level above kDenseNoiseRatio of the spacing, D43), capped at
+/// kMaxPrimitiveNormalPasses.
+int
+provisionalPassCount(const PointGeometry& geometry, const SegmentationParameters& params);
+
 /// Replaces estimated normals by those of provisional segmentations' primitives
-/// (primitive_normals.h): params.primitive_normal_passes times, a tree, the inlier-test cut
+/// (primitive_normals.h): provisionalPassCount times, a tree, the inlier-test cut
 /// whatever params.cut says, then adoptPrimitiveNormals. Nothing when the normals were given.
 /// Call it after the k-NN table is released: a pass holds a tree and a cut, as much memory as
 /// the clustering that follows.
