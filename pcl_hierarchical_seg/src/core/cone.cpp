@@ -8,24 +8,11 @@
 namespace hps {
 
 namespace {
-/// Coordinates of p in the cone's meridian half-plane: height along the axis, distance
-/// from it, and the unit radial direction.
-struct Meridian
-{
-  double h, rho;
-  Eigen::Vector3d radial;
-};
-
+/// Coordinates of p in the cone's meridian half-plane.
 Meridian
 meridianOf(const Cone& c, const Eigen::Vector3d& p)
 {
-  const Eigen::Vector3d v = p - c.apex;
-  Meridian m;
-  m.h = v.dot(c.axis_dir);
-  const Eigen::Vector3d r = v - m.h * c.axis_dir;
-  m.rho = r.norm();
-  m.radial = m.rho > 0 ? Eigen::Vector3d(r / m.rho) : anyPerpendicular(c.axis_dir);
-  return m;
+  return hps::meridianOf(p - c.apex, c.axis_dir);
 }
 } // namespace
 

@@ -128,20 +128,6 @@ DistanceGradient::operator()(const Eigen::Vector3d& p, Eigen::Matrix<double, 7, 
   // move that point counts (the envelope theorem). A turn of the axis by a towards e1 moves
   // a vector x by -a (x . e1) axis to first order, as applyParameterUpdate's turn does.
   g.setZero();
-  // The meridian of p about an axis: height h along it, distance rho from it, unit radial.
-  struct Meridian
-  {
-    double h, rho;
-    Eigen::Vector3d radial;
-  };
-  const auto meridian = [](const Eigen::Vector3d& v, const Eigen::Vector3d& axis) {
-    Meridian m;
-    m.h = v.dot(axis);
-    const Eigen::Vector3d r = v - m.h * axis;
-    m.rho = r.norm();
-    m.radial = m.rho > 0 ? Eigen::Vector3d(r / m.rho) : anyPerpendicular(axis);
-    return m;
-  };
   switch (type_) {
   case PrimitiveType::Plane:
     return std::get<Plane>(primitive_).signedDistance(p);
@@ -156,7 +142,7 @@ DistanceGradient::operator()(const Eigen::Vector3d& p, Eigen::Matrix<double, 7, 
   }
   case PrimitiveType::Cylinder: {
     const Cylinder& s = std::get<Cylinder>(primitive_);
-    const Meridian m = meridian(p - s.axis_point, s.axis_dir);
+    const Meridian m = meridianOf(p - s.axis_point, s.axis_dir);
     g(0) = -m.radial.dot(e1_);
     g(1) = -m.radial.dot(e2_);
     g(2) = -m.h * m.radial.dot(e1_);
@@ -167,7 +153,7 @@ DistanceGradient::operator()(const Eigen::Vector3d& p, Eigen::Matrix<double, 7, 
   case PrimitiveType::Cone: {
     const Cone& s = std::get<Cone>(primitive_);
     const Eigen::Vector3d v = p - s.apex;
-    const Meridian m = meridian(v, s.axis_dir);
+    const Meridian m = meridianOf(v, s.axis_dir);
     const double along = m.rho * sin_ + m.h * cos_;
     if (along <= 0) { // behind the apex: the distance to the apex
       const double len = v.norm();
@@ -183,7 +169,7 @@ DistanceGradient::operator()(const Eigen::Vector3d& p, Eigen::Matrix<double, 7, 
   }
   case PrimitiveType::Torus: {
     const Torus& s = std::get<Torus>(primitive_);
-    const Meridian m = meridian(p - s.center, s.axis_dir);
+    const Meridian m = meridianOf(p - s.center, s.axis_dir);
     // The nearer of the two points of the circular axis in p's meridian plane, chosen as
     // Torus::signedDistance chooses it.
     const double near =

@@ -36,9 +36,7 @@ subsampleGeometry(const PointGeometry& geometry, std::size_t max_points, std::si
     throw std::invalid_argument("subsampleGeometry: max_points must be at least 2");
   GeometrySubsample sub;
   const std::size_t stride = (n + max_points - 1) / max_points;
-  const std::vector<PointIndex> order = mortonOrder(geometry.data.positions);
-  for (std::size_t j = 0; j < n; j += stride)
-    sub.chosen.push_back(order[j]);
+  sub.chosen = zOrderStride(geometry.data.positions, stride);
   std::sort(sub.chosen.begin(), sub.chosen.end());
 
   PointGeometry& s = sub.geometry;
@@ -53,15 +51,8 @@ subsampleGeometry(const PointGeometry& geometry, std::size_t max_points, std::si
   s.normals_estimated = geometry.normals_estimated;
 
   const KnnTable table = computeKnnTable(s.data.positions, k_graph, threads);
-  const std::size_t columns = table.columnsFor(k_graph);
-  s.graph = symmetricKnnGraph(table, columns);
-  // The spacing as computePointGeometry measures it: the median distance to the k_graph-th
-  // neighbour, here among the subsample's points.
-  std::vector<double> d(s.data.size());
-  for (std::size_t i = 0; i < d.size(); ++i)
-    d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[columns - 1]));
-  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-  s.spacing = d[d.size() / 2];
+  s.graph = symmetricKnnGraph(table, table.columnsFor(k_graph));
+  s.spacing = medianNeighbourDistance(table, k_graph); // as computePointGeometry measures it
   return sub;
 }
 

@@ -389,6 +389,20 @@ NeighbourGraph::findArc(std::size_t i, std::size_t j) const
   return static_cast<std::size_t>(it - targets.data());
 }
 
+double
+medianNeighbourDistance(const KnnTable& table, std::size_t k)
+{
+  const std::size_t n = table.point_count;
+  if (n == 0 || table.k == 0)
+    return 0;
+  const std::size_t col = table.columnsFor(k) - 1;
+  std::vector<double> d(n);
+  for (std::size_t i = 0; i < n; ++i)
+    d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[col]));
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(n / 2), d.end());
+  return d[n / 2];
+}
+
 NeighbourGraph
 symmetricKnnGraph(const KnnTable& table, std::size_t k_graph)
 {

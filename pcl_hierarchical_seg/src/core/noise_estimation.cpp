@@ -90,7 +90,6 @@ denseNoiseLevel(const std::vector<Eigen::Vector3d>& positions,
   constexpr int kRounds = 3;
   constexpr std::size_t kMinPoints = 2000;
   const double measured = noise;
-  std::vector<PointIndex> order;
   double stride = 1;
   for (int round = 0; round < kRounds; ++round) {
     const double ratio = spacing > 0 ? noise / spacing : 0;
@@ -100,20 +99,13 @@ denseNoiseLevel(const std::vector<Eigen::Vector3d>& positions,
     stride = std::ceil(stride * (ratio / kDenseNoiseRatio) * (ratio / kDenseNoiseRatio));
     if (positions.size() / static_cast<std::size_t>(stride) < kMinPoints)
       break;
-    if (order.empty())
-      order = mortonOrder(positions);
     std::vector<Eigen::Vector3d> sub_positions, sub_normals;
-    for (std::size_t j = 0; j < order.size(); j += static_cast<std::size_t>(stride)) {
-      sub_positions.push_back(positions[order[j]]);
-      sub_normals.push_back(normals[order[j]]);
+    for (const PointIndex i : zOrderStride(positions, static_cast<std::size_t>(stride))) {
+      sub_positions.push_back(positions[i]);
+      sub_normals.push_back(normals[i]);
     }
     const KnnTable table = computeKnnTable(sub_positions, std::max(k, k_spacing), threads);
-    std::vector<double> d(sub_positions.size());
-    const std::size_t col = table.columnsFor(k_spacing) - 1;
-    for (std::size_t i = 0; i < d.size(); ++i)
-      d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[col]));
-    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-    spacing = d[d.size() / 2];
+    spacing = medianNeighbourDistance(table, k_spacing);
     noise = noiseLevel(quadricResiduals(sub_positions, sub_normals, table, k, threads));
   }
   return std::max(noise, measured);

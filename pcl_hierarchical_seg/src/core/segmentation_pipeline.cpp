@@ -169,14 +169,7 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   np.threads = params.threads;
   NormalEstimate estimate = estimateNormals(g.data.positions, table, np);
   g.graph = symmetricKnnGraph(table, table.columnsFor(params.k_graph));
-  {
-    const std::size_t col = table.columnsFor(params.k_graph) - 1;
-    std::vector<double> d(n);
-    for (std::size_t i = 0; i < n; ++i)
-      d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[col]));
-    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(n / 2), d.end());
-    g.spacing = d[n / 2];
-  }
+  g.spacing = medianNeighbourDistance(table, params.k_graph);
   // The noise level of the PCA normals, measured once for the wide normals and sharpening.
   double pca_noise = -1;
   if (!input_normals && params.k_normals_wide > np.k && params.k_normals_wide < n) {

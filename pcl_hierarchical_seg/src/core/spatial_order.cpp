@@ -47,4 +47,15 @@ mortonOrder(const std::vector<Eigen::Vector3d>& positions)
   return order;
 }
 
+std::vector<PointIndex>
+zOrderStride(const std::vector<Eigen::Vector3d>& positions, std::size_t stride)
+{
+  const std::vector<PointIndex> order = mortonOrder(positions);
+  std::vector<PointIndex> chosen;
+  chosen.reserve(order.size() / std::max<std::size_t>(stride, 1) + 1);
+  for (std::size_t j = 0; j < order.size(); j += std::max<std::size_t>(stride, 1))
+    chosen.push_back(order[j]);
+  return chosen;
+}
+
 } // namespace hps

@@ -22,12 +22,9 @@ struct NearestOnAxis
 NearestOnAxis
 nearestOnCircularAxis(const Torus& t, const Eigen::Vector3d& p)
 {
-  const Eigen::Vector3d v = p - t.center;
-  const double h = v.dot(t.axis_dir);
-  const Eigen::Vector3d r = v - h * t.axis_dir;
-  const double rho = r.norm();
-  const Eigen::Vector3d radial =
-      rho > 0 ? Eigen::Vector3d(r / rho) : anyPerpendicular(t.axis_dir);
+  const Meridian m = meridianOf(p - t.center, t.axis_dir);
+  const double h = m.h, rho = m.rho;
+  const Eigen::Vector3d& radial = m.radial;
   const double near = std::sqrt((rho - t.major_radius) * (rho - t.major_radius) + h * h);
   const double far = std::sqrt((rho + t.major_radius) * (rho + t.major_radius) + h * h);
   if (std::abs(near - t.minor_radius) <= std::abs(far - t.minor_radius))

@@ -21,6 +21,17 @@ symmetricEigen3(const Eigen::Matrix3d& m);
 Eigen::Vector3d
 anyPerpendicular(const Eigen::Vector3d& v);
 
+/// Coordinates of a point in its meridian half-plane about an axis: the height h along the
+/// unit axis, the distance rho from it and the unit radial direction (anyPerpendicular(axis)
+/// on the axis itself), for the offset v of the point from a point of the axis.
+struct Meridian
+{
+  double h, rho;
+  Eigen::Vector3d radial;
+};
+Meridian
+meridianOf(const Eigen::Vector3d& v, const Eigen::Vector3d& axis);
+
 /// Accumulates a weighted algebraic (Kasa) circle fit in 2-D: minimises
 /// sum w (|q - c|^2 - r^2)^2 over centre c and radius r, the 2-D version of paper eq. (1)
 /// with weights acting linearly. Add points relative to some origin near them (for

@@ -189,6 +189,12 @@ struct NeighbourGraph
 NeighbourGraph
 symmetricKnnGraph(const KnnTable& table, std::size_t k_graph);
 
+/// The median over the rows of the distance to the k-th neighbour (the k-th column, or the
+/// last for a table with fewer): the sampling scale a cloud's point spacing is measured by.
+/// 0 for an empty table.
+double
+medianNeighbourDistance(const KnnTable& table, std::size_t k);
+
 /// Connected components of a symmetric graph (Boost.Graph connected_components).
 /// \param graph the graph (N vertices).
 /// \param component out: N labels in [0, count); components are numbered in the order of

@@ -23,4 +23,10 @@ mortonCode(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, double cell);
 std::vector<PointIndex>
 mortonOrder(const std::vector<Eigen::Vector3d>& positions);
 
+/// Every stride-th point of mortonOrder (the first, the (stride+1)-th, ...), in Z-order: an
+/// even subsample in space, about as many points of each region as its share of the cloud.
+/// \param stride >= 1
+std::vector<PointIndex>
+zOrderStride(const std::vector<Eigen::Vector3d>& positions, std::size_t stride);
+
 } // namespace hps
