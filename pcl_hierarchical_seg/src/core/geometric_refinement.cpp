@@ -249,15 +249,8 @@ refineGeometrically(Primitive& primitive, const PointSubset& points,
   std::vector<std::size_t> rows;
   for (std::size_t i = 0; i < points.size; i += stride)
     rows.push_back(i);
-  double extent2 = 0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t i : rows)
-    mean += points.position(i);
-  mean /= static_cast<double>(rows.size());
-  for (std::size_t i : rows)
-    extent2 += (points.position(i) - mean).squaredNorm();
-  const double extent = std::sqrt(extent2 / static_cast<double>(rows.size()));
-  if (!(extent > 0))
+  // Coincident points (nothing to fit) keep their primitive.
+  if (!(rmsExtent(points) > 0))
     return full;
 
   auto cost = [&](const Primitive& p) {

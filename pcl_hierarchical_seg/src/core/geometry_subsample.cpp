@@ -56,6 +56,12 @@ subsampleGeometry(const PointGeometry& geometry, std::size_t max_points, std::si
   return sub;
 }
 
+void
+takeNormals(GeometrySubsample& subsample, const PointGeometry& geometry)
+{
+  subsample.geometry.data.normals = pick(geometry.data.normals, subsample.chosen);
+}
+
 std::vector<std::uint32_t>
 spreadLabels(const NeighbourGraph& graph, const std::vector<PointIndex>& chosen,
              const std::vector<std::uint32_t>& chosen_labels)

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace hps {
@@ -124,13 +125,12 @@ refinementOptions(const SegmentationParameters& params)
 /// The provisional segmentation of a large cloud: made on an even subsample, its labels
 /// spread to every point through U, then Algorithm 2 on every point moves the boundaries,
 /// blurred by the subsample's coarser spacing, to the nearest primitive.
+/// \param sub a subsample of g, its normals g's current ones
 Segmentation
-subsampledProvisionalSegmentation(const PointGeometry& g,
+subsampledProvisionalSegmentation(const PointGeometry& g, const GeometrySubsample& sub,
                                   const SegmentationParameters& provisional,
                                   const std::function<void(std::size_t, std::size_t)>& progress)
 {
-  const GeometrySubsample sub = subsampleGeometry(g, provisional.provisional_points,
-                                                  provisional.k_graph, provisional.threads);
   const ClusterTree tree = clusterPoints(sub.geometry, provisional, progress);
   const Segmentation coarse = segmentTree(tree, sub.geometry, provisional);
   std::vector<std::uint32_t> labels = spreadLabels(g.graph, sub.chosen, coarse.labels);
@@ -264,7 +264,8 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
                                  const std::function<void(double)>& progress)
 {
   validateParameters(params);
-  if (!g.normals_estimated || params.primitive_normal_passes == 0)
+  const int pass_count = provisionalPassCount(g, params);
+  if (pass_count == 0)
     return;
   auto clock = std::chrono::steady_clock::now();
   // The provisional segmentations are always the inlier-test cut with its joins: the
@@ -277,8 +278,12 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   // Fit4CAD nothing (0.780 against 0.781), and a clean flange's bore came out in two halves
   // (0.884 against 0.994); docs/SEGMENTATION.md "A margin in Algorithm 2".
   provisional.refinement_margin = 0;
-  const int pass_count = provisionalPassCount(g, params);
   const double passes = pass_count;
+  // A large cloud's subsample is chosen, and its graph built, once: only its normals change
+  // from pass to pass.
+  std::optional<GeometrySubsample> sub;
+  if (params.provisional_points > 0 && g.data.size() > params.provisional_points)
+    sub = subsampleGeometry(g, params.provisional_points, params.k_graph, params.threads);
   // Reported from 0 to 1, each pass's clustering as its first 60 % (about its share of the
   // time at 1M).
   const auto report = [&](int pass, double fraction) {
@@ -291,12 +296,11 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
       report(pass, all ? 0.6 * static_cast<double>(done) / static_cast<double>(all) : 0.6);
     };
     Segmentation seg;
-    if (params.provisional_points > 0 && g.data.size() > params.provisional_points) {
-      seg = subsampledProvisionalSegmentation(g, provisional, clustering_progress);
+    if (sub) {
+      takeNormals(*sub, g);
+      seg = subsampledProvisionalSegmentation(g, *sub, provisional, clustering_progress);
     } else {
-      const ClusterTree tree = clusterPoints(g, provisional, clustering_progress);
-      report(pass, 0.6);
-      seg = segmentTree(tree, g, provisional);
+      seg = segmentTree(clusterPoints(g, provisional, clustering_progress), g, provisional);
     }
     report(pass, 0.6);
     // Three noise levels keep the points a face's primitive describes and leave those

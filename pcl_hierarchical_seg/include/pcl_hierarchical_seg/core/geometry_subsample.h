@@ -38,6 +38,10 @@ GeometrySubsample
 subsampleGeometry(const PointGeometry& geometry, std::size_t max_points, std::size_t k_graph,
                   int threads = 0);
 
+/// Gives the subsample the cloud's current normals (after a provisional pass replaced them).
+void
+takeNormals(GeometrySubsample& subsample, const PointGeometry& geometry);
+
 /// Each point's label is that of the chosen point nearest to it in hops of `graph` (ties: the
 /// chosen point that comes first in `chosen`). Points that no labelled chosen point reaches,
 /// and chosen points labelled kUnlabelled, stay kUnlabelled.
