@@ -483,19 +483,19 @@ fitSavedSegments(const pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ>& se
   fit.primitives = params.primitives;
   fit.selection.residual_floor = params.cost_floor;
   fit.geometric_refinement = params.geometric_polish;
-  const pcl::Indices& rows = seg.getTreePointIndices(); // ascending input indices
   const hps::PointData& data = seg.getPointGeometry().data;
   saved.primitives.assign(saved.ids.size(), pcl::SegmentPrimitive());
   for (std::size_t s = 0; s < saved.ids.size(); ++s) {
     std::vector<hps::PointIndex> points; // tree points
     double weight = 0;
     for (const pcl::index_t i : saved.clusters[s].indices) {
-      const auto row = std::lower_bound(rows.begin(), rows.end(), i);
-      if (row == rows.end() || *row != i)
+      const std::int64_t p = seg.getTreePointOfIndex(i);
+      if (p < 0)
         continue;
-      points.push_back(static_cast<hps::PointIndex>(row - rows.begin()));
+      points.push_back(static_cast<hps::PointIndex>(p));
       weight += data.weights.empty() ? 1.0 : data.weights[points.back()];
     }
+    std::sort(points.begin(), points.end()); // as the method's own fits read them
     pcl::SegmentPrimitive& primitive = saved.primitives[s];
     primitive.size = saved.clusters[s].indices.size();
     const hps::PrimitiveFit result =

@@ -4,16 +4,23 @@
 //
 //   hps_eval_generator [--models a,b,...] [--points N] [--noise S] [--uneven D] [--seed K]
 //                      [--cut first|skip|count] [--epsilon E] [--k-normals K] [--exact-normals]
-//                      [--csv FILE]
+//                      [--normal-noise DEG] [--csv FILE]
+//
+// --normal-noise DEG: the exact normals, each tilted by Gaussian noise of DEG degrees per
+// component. With HPS_EVAL_DEBUG set, stderr also gets the stage times, the segments, each
+// true patch's match and how far the normals the tree was built on are from the true ones.
 #include <pcl_hierarchical_seg/core/segmentation_metrics.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/generator/generator.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,6 +37,9 @@ struct Args
   hps::generator::GeneratorOptions gen;
   hps::SegmentationParameters params;
   bool exact_normals = false;
+  /// With exact_normals: each normal tilted by Gaussian noise of this many degrees per
+  /// component (does the method need exact normals, or only unbiased ones?).
+  double normal_noise_deg = 0;
   std::string csv;
 };
 
@@ -58,7 +68,10 @@ parse(int argc, char** argv)
       a.params.epsilon = std::stod(value());
     else if (k == "--k-normals")
       a.params.k_normals = std::stoul(value());
-    else if (k == "--exact-normals")
+    else if (k == "--normal-noise") {
+      a.exact_normals = true;
+      a.normal_noise_deg = std::stod(value());
+    } else if (k == "--exact-normals")
       a.exact_normals = true;
     else if (k == "--reference") {
       a.params.lazy_updates = false;
@@ -132,10 +145,16 @@ main(int argc, char** argv)
     for (const std::string& name : args.models) {
       const hps::generator::GeneratedModel model =
           hps::generator::generateModel(name, args.gen);
+      std::vector<Eigen::Vector3d> given = model.points.normals;
+      if (args.normal_noise_deg > 0) {
+        std::mt19937 rng(7);
+        std::normal_distribution<double> tilt(0, args.normal_noise_deg * M_PI / 180.0);
+        for (Eigen::Vector3d& normal : given)
+          normal = (normal + Eigen::Vector3d(tilt(rng), tilt(rng), tilt(rng))).normalized();
+      }
       const auto t0 = std::chrono::steady_clock::now();
-      const hps::PipelineResult r =
-          hps::runSegmentationPipeline(model.points.positions, args.params,
-                                       args.exact_normals ? &model.points.normals : nullptr);
+      const hps::PipelineResult r = hps::runSegmentationPipeline(
+          model.points.positions, args.params, args.exact_normals ? &given : nullptr);
       const double sec =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::vector<hps::PrimitiveType> true_types;
@@ -151,6 +170,19 @@ main(int argc, char** argv)
                      "refine %.2f fit %.2f  noise %.2e\n",
                      t.knn, t.normals, t.orientation, t.curvatures, t.clustering, t.cut,
                      t.refinement, t.fitting, r.geometry.noise_level);
+        // How far the normals the tree was built on are from the true ones (sign ignored).
+        std::vector<double> angles;
+        for (std::size_t i = 0; i < model.points.normals.size(); ++i)
+          angles.push_back(
+              std::acos(
+                  std::min(1.0, std::abs(r.geometry.data.normals[i].normalized().dot(
+                                    model.points.normals[r.input_index[i]].normalized())))) *
+              180.0 / M_PI);
+        std::sort(angles.begin(), angles.end());
+        if (!angles.empty())
+          std::fprintf(stderr, "  normal error: median %.2f, 90th %.2f, 99th %.2f degrees\n",
+                       angles[angles.size() / 2], angles[angles.size() * 9 / 10],
+                       angles[angles.size() * 99 / 100]);
       }
       if (std::getenv("HPS_EVAL_DEBUG"))
         for (std::size_t s = 0; s < found_types.size(); ++s)

@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/core/spatial_order.h>
 #include <pcl_hierarchical_seg/io/config.h>
 #include <pcl_hierarchical_seg/primitive_coefficients.h>
 #include <pcl_hierarchical_seg/segmentation_result.h>
@@ -95,6 +96,7 @@ HierarchicalSegmentationState::invalidate()
 {
   points_set_ = geometry_valid_ = tree_valid_ = false;
   rows_.clear();
+  tree_point_of_.clear();
   framed_.clear();
   normals_.clear();
   geometry_ = hps::PointGeometry();
@@ -109,14 +111,20 @@ HierarchicalSegmentationState::setPoints(std::size_t input_size, pcl::Indices ro
 {
   invalidate();
   input_size_ = input_size;
-  rows_ = std::move(rows);
   // The core computes around the bounding-box centre in units of its diagonal: positions far
   // from the origin or in any unit give the same framed points (normalised_frame.h).
   frame_ = hps::NormalisedFrame::of(positions);
-  framed_.resize(positions.size());
+  std::vector<Eigen::Vector3d> framed(positions.size());
   for (std::size_t i = 0; i < positions.size(); ++i)
-    framed_[i] = frame_.toFrame(positions[i]);
-  normals_ = std::move(normals);
+    framed[i] = frame_.toFrame(positions[i]);
+  // Tree point p is the order's p-th row: the stages read neighbours near in memory.
+  const std::vector<hps::PointIndex> order = hps::processingOrder(framed);
+  framed_ = hps::gatherInOrder(framed, order);
+  rows_ = hps::gatherInOrder(rows, order);
+  normals_ = hps::gatherInOrder(normals, order);
+  tree_point_of_.assign(input_size, -1);
+  for (std::size_t p = 0; p < rows_.size(); ++p)
+    tree_point_of_[static_cast<std::size_t>(rows_[p])] = static_cast<pcl::index_t>(p);
   points_set_ = true;
 }
 
@@ -238,11 +246,11 @@ HierarchicalSegmentationState::collectResults(std::vector<pcl::PointIndices>& cl
   primitives_.assign(segmentation_.segments.size(), SegmentPrimitive());
   for (std::size_t s = 0; s < segmentation_.segments.size(); ++s) {
     const hps::Segment& segment = segmentation_.segments[s];
-    // Segment points are ascending tree indices and rows_ ascending input indices.
     auto& out = clusters[s].indices;
     out.reserve(segment.points.size());
     for (const hps::PointIndex p : segment.points)
       out.push_back(rows_[p]);
+    std::sort(out.begin(), out.end()); // tree points are in processing order
     SegmentPrimitive& primitive = primitives_[s];
     primitive.size = segment.points.size();
     if (segment.fit.ok()) {
@@ -269,10 +277,18 @@ HierarchicalSegmentationState::nodeIndices(hps::NodeId node, pcl::Indices& indic
 hps::NodeId
 HierarchicalSegmentationState::leafOf(pcl::index_t input_index) const
 {
-  const auto it = std::lower_bound(rows_.begin(), rows_.end(), input_index);
-  if (!tree_valid_ || it == rows_.end() || *it != input_index)
+  const std::int64_t p = treePointOf(input_index);
+  if (!tree_valid_ || p < 0)
     return hps::kNoNode;
-  return tree_.leafOf(static_cast<hps::PointIndex>(it - rows_.begin()));
+  return tree_.leafOf(static_cast<hps::PointIndex>(p));
+}
+
+std::int64_t
+HierarchicalSegmentationState::treePointOf(pcl::index_t input_index) const
+{
+  if (input_index < 0 || static_cast<std::size_t>(input_index) >= tree_point_of_.size())
+    return -1;
+  return tree_point_of_[static_cast<std::size_t>(input_index)];
 }
 
 bool
@@ -315,6 +331,7 @@ HierarchicalSegmentationState::refineSelection(hps::NodeId node,
   for (std::size_t p = 0; p < labels.size(); ++p)
     if (labels[p] == selected)
       indices.push_back(rows_[p]);
+  std::sort(indices.begin(), indices.end());
   return true;
 }
 

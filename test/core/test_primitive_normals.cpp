@@ -3,6 +3,7 @@
 #include <pcl_hierarchical_seg/core/primitive_normals.h>
 #include <pcl_hierarchical_seg/core/segmentation_metrics.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/core/spatial_order.h>
 #include <pcl_hierarchical_seg/generator/generator.h>
 
 #include <gtest/gtest.h>
@@ -97,8 +98,10 @@ TEST(PrimitiveNormals, APassImprovesNormalsAndSegmentsOfAGeneratedPart)
   with.primitive_normal_passes = 1;
   const hps::PipelineResult a = hps::runSegmentationPipeline(m.points.positions, without);
   const hps::PipelineResult b = hps::runSegmentationPipeline(m.points.positions, with);
-  const double angle_a = meanAngleDeg(a.geometry.data.normals, m.points.normals);
-  const double angle_b = meanAngleDeg(b.geometry.data.normals, m.points.normals);
+  const double angle_a = meanAngleDeg(a.geometry.data.normals,
+                                      hps::gatherInOrder(m.points.normals, a.input_index));
+  const double angle_b = meanAngleDeg(b.geometry.data.normals,
+                                      hps::gatherInOrder(m.points.normals, b.input_index));
   const double miou_a = hps::labellingAgreement(m.labels, a.segmentation.labels);
   const double miou_b = hps::labellingAgreement(m.labels, b.segmentation.labels);
   std::printf("[capsule_pin] mean normal error %.3f -> %.3f degrees, mIoU %.3f -> %.3f, "
@@ -122,8 +125,10 @@ TEST(PrimitiveNormals, GivenNormalsAreKept)
   const hps::PipelineResult r =
       hps::runSegmentationPipeline(m.points.positions, params, &m.points.normals);
   EXPECT_EQ(r.timings.primitive_normals, 0.0);
-  for (std::size_t i = 0; i < m.points.normals.size(); ++i)
-    ASSERT_NEAR((r.geometry.data.normals[i] - m.points.normals[i]).norm(), 0.0, 1e-12);
+  ASSERT_EQ(r.input_index.size(), m.points.normals.size());
+  for (std::size_t p = 0; p < r.input_index.size(); ++p)
+    ASSERT_NEAR((r.geometry.data.normals[p] - m.points.normals[r.input_index[p]]).norm(), 0.0,
+                1e-12);
 }
 
 TEST(PrimitiveNormals, PassCountIsValidated)

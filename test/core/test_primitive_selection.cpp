@@ -138,10 +138,10 @@ TEST(TorusFromCylinder, FitsANoisyPipeBendAtTheNoise)
     if (patch.type != hps::PrimitiveType::Torus)
       continue;
     ++bends;
-    std::vector<hps::PointIndex> points;
-    for (std::size_t i = 0; i < m.labels.size(); ++i)
-      if (m.labels[i] == patch.label)
-        points.push_back(static_cast<hps::PointIndex>(i));
+    std::vector<hps::PointIndex> points; // of the geometry, in processing order
+    for (std::size_t p = 0; p < r.input_index.size(); ++p)
+      if (m.labels[r.input_index[p]] == patch.label)
+        points.push_back(static_cast<hps::PointIndex>(p));
     const hps::PointSubset bend =
         hps::PointSubset::of(r.geometry.data, points.data(), points.size());
     const auto rms = [&](const hps::PrimitiveFit& f) {

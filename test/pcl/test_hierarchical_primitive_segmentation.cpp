@@ -195,7 +195,12 @@ TYPED_TEST(HierarchicalPrimitiveSegmentationTyped, CoversEveryPointOnceWithInput
       EXPECT_EQ((*labelled)[i].label, s);
       EXPECT_EQ((*labelled)[i].x, (*cloud)[i].x);
     }
-  EXPECT_EQ(seg.getTreePointIndices(), iota(cloud->size()));
+  // Every valid point is a tree point once, in a spatial order; the inverse map agrees.
+  pcl::Indices tree_points = seg.getTreePointIndices();
+  for (std::size_t p = 0; p < tree_points.size(); ++p)
+    EXPECT_EQ(seg.getTreePointOfIndex(tree_points[p]), static_cast<std::int64_t>(p));
+  std::sort(tree_points.begin(), tree_points.end());
+  EXPECT_EQ(tree_points, iota(cloud->size()));
   EXPECT_EQ(seg.getHierarchy().pointCount(), cloud->size());
   EXPECT_EQ(seg.getPointGeometry().data.size(), cloud->size());
   EXPECT_GT(seg.getTimings().knn, 0);
@@ -234,7 +239,10 @@ TEST(HierarchicalPrimitiveSegmentation, HonoursIndices)
   seg.extract(clusters);
   pcl::Indices expected(subset->rbegin(), subset->rend());
   expectPartition(clusters, expected);
-  EXPECT_EQ(seg.getTreePointIndices(), expected);
+  pcl::Indices tree_points = seg.getTreePointIndices();
+  std::sort(tree_points.begin(), tree_points.end());
+  EXPECT_EQ(tree_points, expected);
+  EXPECT_EQ(seg.getTreePointOfIndex(0), -1) << "not indexed";
   const auto labels = seg.getPointLabels();
   ASSERT_EQ(labels.size(), cloud->size());
   for (std::size_t i = 0; i < labels.size(); ++i)

@@ -85,7 +85,9 @@ TEST_P(Invariance, UnchangedByScaleOffsetAndOrder)
   std::vector<std::uint32_t> back(n);
   for (std::size_t i = 0; i < n; ++i)
     back[order[i]] = s[i];
-  EXPECT_GE(hps::labellingAgreement(reference, back), 0.98) << "shuffled";
+  // Exactly: the stages run in an order of the positions alone (hps::processingOrder), so
+  // every tie-break and sample is the same (with the input's order 0.98-1.0 mIoU).
+  EXPECT_EQ(back, reference) << "shuffled";
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, Invariance,
@@ -115,10 +117,16 @@ TEST(InvarianceOfTheAdapter, ShuffledFloatCloudSegmentsAlike)
   const hps::SegmentationParameters params;
   const auto reference = hps_pcl_test::segment(xyzCloud(m.points.positions), params);
   auto clusters = hps_pcl_test::segment(xyzCloud(shuffled), params);
-  for (auto& c : clusters)
+  for (auto& c : clusters) {
     for (auto& i : c.indices)
       i = static_cast<int>(order[static_cast<std::size_t>(i)]);
-  EXPECT_GE(matchedMeanIou(reference, clusters, n), 0.98);
+    std::sort(c.indices.begin(), c.indices.end());
+  }
+  // The same segments in the same order (hps::processingOrder), not merely alike.
+  ASSERT_EQ(clusters.size(), reference.size());
+  for (std::size_t s = 0; s < clusters.size(); ++s)
+    EXPECT_EQ(clusters[s].indices, reference[s].indices) << "segment " << s;
+  EXPECT_EQ(matchedMeanIou(reference, clusters, n), 1.0);
 }
 
 TEST(InvarianceOfTheAdapter, SameResultAsTheCorePipeline)

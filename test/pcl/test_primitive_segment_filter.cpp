@@ -178,7 +178,9 @@ TEST(PrimitiveSegmentFilter, HonoursIndicesAndAGivenSegmentation)
   filter.setPrimitiveTypes(hps::kAllPrimitives);
   pcl::Indices kept;
   filter.filter(kept);
-  EXPECT_EQ(seg->getTreePointIndices(), *half) << "only the indexed points are segmented";
+  pcl::Indices tree_points = seg->getTreePointIndices();
+  std::sort(tree_points.begin(), tree_points.end());
+  EXPECT_EQ(tree_points, *half) << "only the indexed points are segmented";
   for (const auto i : kept)
     EXPECT_EQ(i % 2, 0);
   EXPECT_EQ(kept.size() + filter.getRemovedIndices()->size(), half->size());

@@ -363,11 +363,19 @@ public:
   {
     return state_.tree();
   }
-  /// Input-cloud index of every tree point (ascending).
+  /// Input-cloud index of every tree point. Not ascending: the tree's points are the valid
+  /// points in a spatial (Z-) order, which keeps the stages' neighbour reads in cache.
   const pcl::Indices&
   getTreePointIndices() const
   {
     return state_.rows();
+  }
+  /// The tree point of an input point (getTreePointIndices()[p] == index), or -1 for a
+  /// skipped point or without a tree.
+  std::int64_t
+  getTreePointOfIndex(pcl::index_t index) const
+  {
+    return state_.treePointOf(index);
   }
   /// Framed positions, oriented normals, curvatures (1/frame unit), U, noise level.
   const hps::PointGeometry&

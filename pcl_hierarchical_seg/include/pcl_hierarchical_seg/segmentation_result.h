@@ -83,7 +83,8 @@ public:
     return !points_set_;
   }
   /// The valid points: `rows` their input-cloud indices (ascending, distinct), `positions`
-  /// in input units, `normals` (input normals, one per row) or empty to estimate them.
+  /// in input units, `normals` (input normals, one per row) or empty to estimate them. The
+  /// tree's points are these in hps::processingOrder (rows()).
   void
   setPoints(std::size_t input_size, pcl::Indices rows, std::vector<Eigen::Vector3d> positions,
             std::vector<Eigen::Vector3d> normals);
@@ -127,7 +128,7 @@ public:
   {
     return segmentation_;
   }
-  /// Input-cloud index of every tree point.
+  /// Input-cloud index of every tree point (the points in processingOrder, not ascending).
   const pcl::Indices&
   rows() const
   {
@@ -168,6 +169,10 @@ public:
   /// The tree node of an input point's leaf, or hps::kNoNode.
   hps::NodeId
   leafOf(pcl::index_t input_index) const;
+  /// The tree point of an input point (rows()[p] == input_index), or -1 for a point that is
+  /// not in the tree (skipped, not indexed, out of range).
+  std::int64_t
+  treePointOf(pcl::index_t input_index) const;
   /// The node's points after a local Algorithm 2 (see
   /// HierarchicalPrimitiveSegmentation::refineSelection), as ascending input indices.
   bool
@@ -187,8 +192,9 @@ private:
   bool has_result_ = false;
   std::size_t input_size_ = 0;
   pcl::Indices rows_;
-  std::vector<Eigen::Vector3d> framed_;  ///< the points in frame_
-  std::vector<Eigen::Vector3d> normals_; ///< input normals (empty: estimated)
+  std::vector<pcl::index_t> tree_point_of_; ///< inverse of rows_ over the input, -1: none
+  std::vector<Eigen::Vector3d> framed_;     ///< the points in frame_
+  std::vector<Eigen::Vector3d> normals_;    ///< input normals (empty: estimated)
   hps::NormalisedFrame frame_;
   hps::SegmentationParameters geometry_params_, tree_params_; ///< what the cache was made with
   hps::PointGeometry geometry_;

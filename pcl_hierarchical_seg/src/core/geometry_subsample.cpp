@@ -8,23 +8,6 @@
 
 namespace hps {
 
-namespace {
-
-template <typename T>
-std::vector<T>
-pick(const std::vector<T>& all, const std::vector<PointIndex>& chosen)
-{
-  std::vector<T> out;
-  if (all.empty())
-    return out;
-  out.reserve(chosen.size());
-  for (PointIndex i : chosen)
-    out.push_back(all[i]);
-  return out;
-}
-
-} // namespace
-
 GeometrySubsample
 subsampleGeometry(const PointGeometry& geometry, std::size_t max_points, std::size_t k_graph,
                   int threads)
@@ -41,12 +24,12 @@ subsampleGeometry(const PointGeometry& geometry, std::size_t max_points, std::si
 
   PointGeometry& s = sub.geometry;
   s.frame = geometry.frame;
-  s.data.positions = pick(geometry.data.positions, sub.chosen);
-  s.data.normals = pick(geometry.data.normals, sub.chosen);
-  s.data.weights = pick(geometry.data.weights, sub.chosen);
-  s.data.curvatures = pick(geometry.data.curvatures, sub.chosen);
-  s.plane_residuals = pick(geometry.plane_residuals, sub.chosen);
-  s.quadric_residuals = pick(geometry.quadric_residuals, sub.chosen);
+  s.data.positions = gatherInOrder(geometry.data.positions, sub.chosen);
+  s.data.normals = gatherInOrder(geometry.data.normals, sub.chosen);
+  s.data.weights = gatherInOrder(geometry.data.weights, sub.chosen);
+  s.data.curvatures = gatherInOrder(geometry.data.curvatures, sub.chosen);
+  s.plane_residuals = gatherInOrder(geometry.plane_residuals, sub.chosen);
+  s.quadric_residuals = gatherInOrder(geometry.quadric_residuals, sub.chosen);
   s.noise_level = geometry.noise_level;
   s.normals_estimated = geometry.normals_estimated;
 
@@ -59,7 +42,7 @@ subsampleGeometry(const PointGeometry& geometry, std::size_t max_points, std::si
 void
 takeNormals(GeometrySubsample& subsample, const PointGeometry& geometry)
 {
-  subsample.geometry.data.normals = pick(geometry.data.normals, subsample.chosen);
+  subsample.geometry.data.normals = gatherInOrder(geometry.data.normals, subsample.chosen);
 }
 
 std::vector<std::uint32_t>

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 #include <omp.h>
+#include <stdexcept>
+#include <string>
 
 namespace hps {
 
@@ -132,6 +134,24 @@ makeSegmentation(const PointData& data, const std::vector<std::uint32_t>& labels
       seg.relative_rms = std::sqrt(seg.fit.residual / seg.weight_sum) / bbox_diagonal;
   }
   return out;
+}
+
+void
+mapToInputIndices(Segmentation& segmentation, const std::vector<PointIndex>& input_index)
+{
+  if (input_index.size() != segmentation.labels.size())
+    throw std::invalid_argument("mapToInputIndices: " + std::to_string(input_index.size()) +
+                                " indices for " + std::to_string(segmentation.labels.size()) +
+                                " labels");
+  std::vector<std::uint32_t> labels(segmentation.labels.size(), kUnlabelled);
+  for (std::size_t p = 0; p < input_index.size(); ++p)
+    labels.at(input_index[p]) = segmentation.labels[p];
+  segmentation.labels = std::move(labels);
+  for (Segment& segment : segmentation.segments) {
+    for (PointIndex& p : segment.points)
+      p = input_index[p];
+    std::sort(segment.points.begin(), segment.points.end());
+  }
 }
 
 } // namespace hps

@@ -6,6 +6,7 @@
 #include <pcl_hierarchical_seg/core/primitive_normals.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/core/spatial_order.h>
 #include <pcl_hierarchical_seg/core/splat_weights.h>
 #include <pcl_hierarchical_seg/core/superpoints.h>
 
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace hps {
 
@@ -423,17 +425,27 @@ runSegmentationPipeline(const std::vector<Eigen::Vector3d>& input_positions,
   std::vector<Eigen::Vector3d> framed(input_positions.size());
   for (std::size_t i = 0; i < framed.size(); ++i)
     framed[i] = frame.toFrame(input_positions[i]);
+  if (input_normals && input_normals->size() != framed.size())
+    throw std::invalid_argument(
+        "runSegmentationPipeline: " + std::to_string(input_normals->size()) + " normals for " +
+        std::to_string(framed.size()) + " points");
+  r.input_index = processingOrder(framed);
+  framed = gatherInOrder(framed, r.input_index);
   {
+    const std::vector<Eigen::Vector3d> normals =
+        input_normals ? gatherInOrder(*input_normals, r.input_index)
+                      : std::vector<Eigen::Vector3d>();
     const KnnTable table = computeKnnTable(framed, knnColumns(params), params.threads);
     r.timings.knn = lap(clock);
-    r.geometry = computePointGeometry(std::move(framed), frame, table, params, input_normals,
-                                      &r.timings);
+    r.geometry = computePointGeometry(std::move(framed), frame, table, params,
+                                      input_normals ? &normals : nullptr, &r.timings);
   }
   adoptProvisionalPrimitiveNormals(r.geometry, params, &r.timings);
   clock = std::chrono::steady_clock::now();
   r.tree = clusterPoints(r.geometry, params);
   r.timings.clustering = lap(clock);
   r.segmentation = segmentTree(r.tree, r.geometry, params, &r.timings);
+  mapToInputIndices(r.segmentation, r.input_index);
   for (Segment& s : r.segmentation.segments)
     if (s.fit.ok()) {
       s.fit.primitive = frame.toInput(s.fit.primitive);

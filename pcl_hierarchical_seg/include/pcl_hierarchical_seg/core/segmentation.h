@@ -64,4 +64,9 @@ makeSegmentation(const PointData& data, const std::vector<std::uint32_t>& labels
                  const SegmentFitOptions& options, double bbox_diagonal,
                  const std::vector<NodeId>& node_of_label = {}, int threads = 0);
 
+/// Renumbers a segmentation's points: point p becomes input_index[p] (a permutation), the
+/// labels follow and each segment's points are sorted again. Segments keep their order.
+void
+mapToInputIndices(Segmentation& segmentation, const std::vector<PointIndex>& input_index);
+
 } // namespace hps

@@ -223,11 +223,15 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
 
 /// Everything, with the core's own k-NN search (an R-tree): for tests, tools and users
 /// without PCL. Input positions in any frame; the result's primitives are in the input frame.
+/// The stages run on the points in processingOrder (spatial_order.h): the geometry and the
+/// tree are indexed in that order, the segmentation in the input's.
 struct PipelineResult
 {
-  PointGeometry geometry;
-  ClusterTree tree;
-  Segmentation segmentation; ///< primitives in the input frame
+  /// Input index of every point of the geometry and the tree.
+  std::vector<PointIndex> input_index;
+  PointGeometry geometry;    ///< point p is input point input_index[p]
+  ClusterTree tree;          ///< leaf p is input point input_index[p]
+  Segmentation segmentation; ///< input indices; primitives in the input frame
   StageTimings timings;
 };
 PipelineResult
