@@ -15,6 +15,7 @@ splat_weights: false           # weight points by splat area (uneven sampling, s
 sharpen_normals: true          # keep normals from blurring across sharp edges
 primitive_normal_passes: 1     # provisional segmentations whose primitives give the normals (0: off)
 provisional_points: 100000     # larger clouds: the provisional segmentations on a subsample of this many (0: all)
+provisional_points_clean: 30000  # the same for a clean cloud, when smaller (0: provisional_points)
 
 # Algorithm 1: the cluster tree.
 primitives: [plane, sphere, cylinder, cone, torus]  # types the clustering may use (or: all)

@@ -47,6 +47,8 @@ const Field kFields[] = {
     "provisional segmentations whose primitives give the normals (0: off)" },
   { "provisional_points", &P::provisional_points,
     "larger clouds: the provisional segmentations on a subsample of this many (0: all)" },
+  { "provisional_points_clean", &P::provisional_points_clean,
+    "the same for a clean cloud, when smaller (0: provisional_points)" },
   { "primitives", &P::primitives,
     "types the clustering may use: plane sphere cylinder cone "
     "torus" },

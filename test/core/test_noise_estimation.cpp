@@ -114,3 +114,28 @@ TEST(NoiseEstimation, ADenseNoisyCloudTakesOneProvisionalPassMore)
   g.normals_estimated = false; // given normals are kept
   EXPECT_EQ(hps::provisionalPassCount(g, p), 0);
 }
+
+// A clean cloud's provisional segmentation runs on the smaller subsample, a noisy one's on
+// the larger; a cloud no larger than the subsample on every point.
+TEST(NoiseEstimation, ACleanCloudMakesItsProvisionalSegmentationOnFewerPoints)
+{
+  hps::PointGeometry g;
+  g.spacing = 0.01;
+  g.data.positions.resize(200000);
+  hps::SegmentationParameters p; // 100,000 and 30,000
+  g.noise_level = 0.5 * hps::kWideNormalsMinNoise * g.spacing;
+  EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 30000u);
+  g.noise_level = 2 * hps::kWideNormalsMinNoise * g.spacing;
+  EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 100000u);
+  g.data.positions.resize(100000);
+  EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 0u) << "no larger than the subsample";
+  g.noise_level = 0;
+  EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 30000u);
+  p.provisional_points_clean = 0; // as provisional_points
+  EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 0u);
+  p.provisional_points = 0; // every point, but for the clean limit
+  p.provisional_points_clean = 50000;
+  EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 50000u);
+  p.provisional_points = 20000; // the smaller wins
+  EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 20000u);
+}

@@ -31,6 +31,7 @@ unusualParameters()
   p.sharpen_normals = !p.sharpen_normals;
   p.primitive_normal_passes = 2;
   p.provisional_points = 12345;
+  p.provisional_points_clean = 4321;
   p.primitives =
       hps::maskOf(hps::PrimitiveType::Plane) | hps::maskOf(hps::PrimitiveType::Torus);
   p.cost_floor = 3.3e-7;

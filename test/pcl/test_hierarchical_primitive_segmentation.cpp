@@ -541,6 +541,13 @@ TEST(HierarchicalPrimitiveSegmentation, RefusesBadInputWithoutCrashing)
   expectRefused(seg, "provisional_points");
   seg.setProvisionalPoints(100000);
   EXPECT_EQ(seg.getProvisionalPoints(), 100000u);
+  testing::internal::CaptureStderr();
+  seg.setProvisionalPointsClean(1);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("setProvisionalPointsClean"),
+            std::string::npos);
+  expectRefused(seg, "provisional_points_clean");
+  seg.setProvisionalPointsClean(30000);
+  EXPECT_EQ(seg.getProvisionalPointsClean(), 30000u);
   seg.setCutMethod(hps::CutMethod::SegmentCount);
   expectRefused(seg, "segment_count");
   seg.setCutMethod(hps::CutMethod::InlierTest);

@@ -238,6 +238,20 @@ public:
   {
     return params_.provisional_points;
   }
+  /// The same for a clean cloud (measured noise at most 0.15 of the point spacing), when
+  /// smaller (hps::SegmentationParameters::provisional_points_clean; default 30,000; 0: as
+  /// setProvisionalPoints).
+  void
+  setProvisionalPointsClean(std::size_t points)
+  {
+    setParameter(&hps::SegmentationParameters::provisional_points_clean, points,
+                 "setProvisionalPointsClean");
+  }
+  std::size_t
+  getProvisionalPointsClean() const
+  {
+    return params_.provisional_points_clean;
+  }
   /// Algorithm 2 on the cut segments.
   void
   setRefinement(bool on)

@@ -86,6 +86,8 @@ validateParameters(const SegmentationParameters& p)
          "]");
   if (p.provisional_points == 1)
     fail("provisional_points must be 0 (all points) or at least 2");
+  if (p.provisional_points_clean == 1)
+    fail("provisional_points_clean must be 0 (as provisional_points) or at least 2");
 }
 
 std::size_t
@@ -260,6 +262,17 @@ provisionalPassCount(const PointGeometry& g, const SegmentationParameters& param
                   params.primitive_normal_passes + (dense_noise ? 1 : 0));
 }
 
+std::size_t
+provisionalSubsampleSize(const PointGeometry& g, const SegmentationParameters& params)
+{
+  std::size_t size = params.provisional_points;
+  const bool clean = g.noise_level <= kWideNormalsMinNoise * g.spacing;
+  if (clean && params.provisional_points_clean > 0 &&
+      (size == 0 || params.provisional_points_clean < size))
+    size = params.provisional_points_clean;
+  return size > 0 && g.data.size() > size ? size : 0;
+}
+
 void
 adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters& params,
                                  StageTimings* timings,
@@ -284,8 +297,8 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   // A large cloud's subsample is chosen, and its graph built, once: only its normals change
   // from pass to pass.
   std::optional<GeometrySubsample> sub;
-  if (params.provisional_points > 0 && g.data.size() > params.provisional_points)
-    sub = subsampleGeometry(g, params.provisional_points, params.k_graph, params.threads);
+  if (const std::size_t size = provisionalSubsampleSize(g, params))
+    sub = subsampleGeometry(g, size, params.k_graph, params.threads);
   // Reported from 0 to 1, each pass's clustering as its first 60 % (about its share of the
   // time at 1M).
   const auto report = [&](int pass, double fraction) {

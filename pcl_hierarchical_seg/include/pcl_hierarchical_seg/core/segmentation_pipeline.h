@@ -75,6 +75,11 @@ struct SegmentationParameters
   /// and refined there by the nearest primitive; 0: on every point. At 1M points the pass
   /// takes a fifth of its time on every point, with the same segments (docs/SPEED.md).
   std::size_t provisional_points = 100000;
+  /// A clean cloud (measured noise at most kWideNormalsMinNoise of the spacing: its PCA
+  /// normals are right away from edges) makes them on at most this many points: at 100,000
+  /// points the 21 clean generator parts gave the same labels with 30,000 as with 100,000 in
+  /// 0.80 of the time, while the noisy ones lost (0.860 -> 0.841). 0: provisional_points.
+  std::size_t provisional_points_clean = 30000;
 
   // Algorithm 1.
   PrimitiveMask primitives = kAllPrimitives;
@@ -197,6 +202,12 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
 /// kMaxPrimitiveNormalPasses.
 int
 provisionalPassCount(const PointGeometry& geometry, const SegmentationParameters& params);
+
+/// The size of the subsample the provisional segmentations run on (0: every point):
+/// provisional_points, or provisional_points_clean when the cloud is clean and that is
+/// smaller; every point of a cloud no larger.
+std::size_t
+provisionalSubsampleSize(const PointGeometry& geometry, const SegmentationParameters& params);
 
 /// Replaces estimated normals by those of provisional segmentations' primitives
 /// (primitive_normals.h): provisionalPassCount times, a tree, the inlier-test cut
