@@ -21,17 +21,6 @@ symmetricEigen3(const Eigen::Matrix3d& m)
   return out;
 }
 
-Meridian
-meridianOf(const Eigen::Vector3d& v, const Eigen::Vector3d& axis)
-{
-  Meridian m;
-  m.h = v.dot(axis);
-  const Eigen::Vector3d r = v - m.h * axis;
-  m.rho = r.norm();
-  m.radial = m.rho > 0 ? Eigen::Vector3d(r / m.rho) : anyPerpendicular(axis);
-  return m;
-}
-
 Eigen::Vector3d
 anyPerpendicular(const Eigen::Vector3d& v)
 {

@@ -12,7 +12,9 @@ namespace hps {
 namespace {
 /// The nearest point of the circular axis to p, and p's distance to it. The meridian
 /// half-plane through p meets the circular axis at +R and, reflected, at -R; the second
-/// matters only for spindle tori (R < r), but costs nothing.
+/// matters only for spindle tori (R < r): otherwise near + far >= 2R >= 2r (the triangle
+/// inequality) and far >= near (R >= r >= 0), so |near - r| <= |far - r| always and far is not
+/// computed.
 struct NearestOnAxis
 {
   Eigen::Vector3d point;
@@ -26,6 +28,8 @@ nearestOnCircularAxis(const Torus& t, const Eigen::Vector3d& p)
   const double h = m.h, rho = m.rho;
   const Eigen::Vector3d& radial = m.radial;
   const double near = std::sqrt((rho - t.major_radius) * (rho - t.major_radius) + h * h);
+  if (t.minor_radius >= 0 && t.major_radius >= t.minor_radius)
+    return { t.center + t.major_radius * radial, near };
   const double far = std::sqrt((rho + t.major_radius) * (rho + t.major_radius) + h * h);
   if (std::abs(near - t.minor_radius) <= std::abs(far - t.minor_radius))
     return { t.center + t.major_radius * radial, near };

@@ -29,8 +29,19 @@ struct Meridian
   double h, rho;
   Eigen::Vector3d radial;
 };
-Meridian
-meridianOf(const Eigen::Vector3d& v, const Eigen::Vector3d& axis);
+/// Inline: the distances of cylinders, cones and tori call it for every point of every
+/// residual sum (11 % of the samples at 100k as a call), and most of them never read
+/// `radial`, whose division the compiler then drops.
+inline Meridian
+meridianOf(const Eigen::Vector3d& v, const Eigen::Vector3d& axis)
+{
+  Meridian m;
+  m.h = v.dot(axis);
+  const Eigen::Vector3d r = v - m.h * axis;
+  m.rho = r.norm();
+  m.radial = m.rho > 0 ? Eigen::Vector3d(r / m.rho) : anyPerpendicular(axis);
+  return m;
+}
 
 /// Accumulates a weighted algebraic (Kasa) circle fit in 2-D: minimises
 /// sum w (|q - c|^2 - r^2)^2 over centre c and radius r, the 2-D version of paper eq. (1)
