@@ -142,6 +142,11 @@ HierarchicalSegmentationState::computeGeometry(const hps::SegmentationParameters
                                                const KnnFunction& knn,
                                                const SegmentationProgressCallback& progress)
 {
+  // Once a geometry exists it holds the framed points unchanged, so they are not kept twice
+  // (24 B a point): taken back from it for a new one, dropped when it is made.
+  if (framed_.empty())
+    framed_ = std::move(geometry_.data.positions);
+  geometry_ = hps::PointGeometry();
   {
     const auto start = std::chrono::steady_clock::now();
     report(progress, "knn", 0);
@@ -164,6 +169,7 @@ HierarchicalSegmentationState::computeGeometry(const hps::SegmentationParameters
                                           normals_.empty() ? nullptr : &normals_, &timings_,
                                           framedSearch);
   }
+  std::vector<Eigen::Vector3d>().swap(framed_);
   report(progress, "geometry", 1);
   // After the table is gone: a pass holds a tree and a cut (segmentation_pipeline.h). The
   // stage is reported only when a pass runs.

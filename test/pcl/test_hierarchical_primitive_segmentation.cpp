@@ -722,3 +722,26 @@ TEST(HierarchicalPrimitiveSegmentation, ReportsProgress)
   seg.extract(clusters);
   EXPECT_EQ(reports.front().first, "segmentation") << "a re-cut reports the cut only";
 }
+
+// A geometry computed again (after a geometry parameter changed and changed back) gives the
+// first result: the framed points, kept only inside the geometry, are taken back intact.
+TEST(HierarchicalPrimitiveSegmentation, RecomputedGeometryGivesTheFirstResult)
+{
+  const auto cloud = cloudOf<pcl::PointXYZ>(model("plate_holes", 4000));
+  Seg seg;
+  seg.setInputCloud(cloud);
+  seg.setParameters(fastParameters());
+  std::vector<pcl::PointIndices> first, other, again;
+  seg.extract(first);
+  const std::size_t k = seg.getNormalNeighbours();
+  seg.setNormalNeighbours(k + 6);
+  seg.extract(other);
+  seg.setNormalNeighbours(k);
+  seg.extract(again);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 3u);
+  ASSERT_FALSE(first.empty());
+  ASSERT_EQ(again.size(), first.size());
+  for (std::size_t s = 0; s < first.size(); ++s)
+    EXPECT_EQ(again[s].indices, first[s].indices) << "segment " << s;
+  EXPECT_EQ(seg.getPointGeometry().data.size(), cloud->size());
+}

@@ -193,8 +193,8 @@ private:
   std::size_t input_size_ = 0;
   pcl::Indices rows_;
   std::vector<pcl::index_t> tree_point_of_; ///< inverse of rows_ over the input, -1: none
-  std::vector<Eigen::Vector3d> framed_;     ///< the points in frame_
-  std::vector<Eigen::Vector3d> normals_;    ///< input normals (empty: estimated)
+  std::vector<Eigen::Vector3d> framed_;  ///< the points in frame_ until the geometry holds them
+  std::vector<Eigen::Vector3d> normals_; ///< input normals (empty: estimated)
   hps::NormalisedFrame frame_;
   hps::SegmentationParameters geometry_params_, tree_params_; ///< what the cache was made with
   hps::PointGeometry geometry_;
