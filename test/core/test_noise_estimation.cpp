@@ -123,9 +123,9 @@ TEST(NoiseEstimation, ACleanCloudMakesItsProvisionalSegmentationOnFewerPoints)
   g.spacing = 0.01;
   g.data.positions.resize(200000);
   hps::SegmentationParameters p; // 100,000 and 30,000
-  g.noise_level = 0.5 * hps::kWideNormalsMinNoise * g.spacing;
+  g.noise_level = 0.5 * hps::kCleanNoiseRatio * g.spacing;
   EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 30000u);
-  g.noise_level = 2 * hps::kWideNormalsMinNoise * g.spacing;
+  g.noise_level = 2 * hps::kCleanNoiseRatio * g.spacing; // a real scan's level
   EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 100000u);
   g.data.positions.resize(100000);
   EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 0u) << "no larger than the subsample";

@@ -1,9 +1,14 @@
-// A real depth scan without labels (the shared real/curvsurf_sample.xyz: simple solids against
-// a wall, with one seed point each on the sphere, cylinder, cone and torus) segmented with the
+// Real scans without labels. The shared real/curvsurf_sample.xyz (simple solids against a wall,
+// with one seed point each on the sphere, cylinder, cone and torus) segmented with the
 // depth-camera preset, config/depth_camera.yaml: each seeded solid must come out as a segment
-// of its type, and the sphere with about its known radius.
+// of its type, and the sphere with about its known radius. PCL's stereo mug scene at the
+// defaults: its table one plane.
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/hierarchical_primitive_segmentation.h>
 #include <pcl_hierarchical_seg/io/config.h>
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
 
 #include <gtest/gtest.h>
 
@@ -77,4 +82,30 @@ TEST(RealDepthScan, TheDepthCameraPresetFindsEachSeededSolid)
   // falls into 83 segments, and the cone and the torus come out as a cylinder and a cone).
   EXPECT_LT(r.geometry.noise_level, 0.5 * preset.noise_level);
   EXPECT_LE(r.segmentation.segments.size(), 25u); // 18 measured, against 83
+}
+
+// PCL's stereo scene (real/table_scene_mug_stereo_textured.pcd: 307,200 points, 209,280
+// valid, a table, a mug and clutter) at the default parameters: whatever else it does with
+// the clutter, the table must come out as one plane, the largest segment. (With the smaller
+// provisional subsample of clean clouds applied to it, it came out as a cylinder of 115,380
+// points: DECISIONS D45.) About 35 s.
+TEST(RealDepthScan, TheStereoScenesTableIsOnePlane)
+{
+  HPS_REQUIRE_DATA(dir, "real");
+  const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  ASSERT_EQ(
+      pcl::io::loadPCDFile((dir / "table_scene_mug_stereo_textured.pcd").string(), *cloud), 0);
+  ASSERT_EQ(cloud->size(), 307200u);
+  pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ> seg; // as hps_segment runs it
+  seg.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> clusters;
+  seg.extract(clusters);
+  ASSERT_EQ(seg.getTreePointIndices().size(), 209280u); // the valid points
+  ASSERT_FALSE(clusters.empty());
+  const pcl::SegmentPrimitive& table = seg.getSegmentPrimitives().front();
+  std::printf("[mug scene] %zu segments; the largest a %s of %zu points\n", clusters.size(),
+              table.fitted ? hps::toString(table.type) : "-", clusters.front().indices.size());
+  ASSERT_TRUE(table.fitted);
+  EXPECT_EQ(table.type, hps::PrimitiveType::Plane);
+  EXPECT_GE(clusters.front().indices.size(), 110000u);
 }

@@ -238,7 +238,7 @@ public:
   {
     return params_.provisional_points;
   }
-  /// The same for a clean cloud (measured noise at most 0.15 of the point spacing), when
+  /// The same for a clean cloud (measured noise at most 0.02 of the point spacing), when
   /// smaller (hps::SegmentationParameters::provisional_points_clean; default 30,000; 0: as
   /// setProvisionalPoints).
   void

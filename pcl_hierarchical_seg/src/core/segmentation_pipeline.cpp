@@ -266,7 +266,7 @@ std::size_t
 provisionalSubsampleSize(const PointGeometry& g, const SegmentationParameters& params)
 {
   std::size_t size = params.provisional_points;
-  const bool clean = g.noise_level <= kWideNormalsMinNoise * g.spacing;
+  const bool clean = g.noise_level <= kCleanNoiseRatio * g.spacing;
   if (clean && params.provisional_points_clean > 0 &&
       (size == 0 || params.provisional_points_clean < size))
     size = params.provisional_points_clean;

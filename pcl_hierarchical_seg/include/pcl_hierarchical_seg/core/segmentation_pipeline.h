@@ -47,6 +47,13 @@ constexpr int kMaxPrimitiveNormalPasses = 4;
 /// sampling, 0-0.41 (docs/SEGMENTATION.md "Wide normals under noise").
 constexpr double kWideNormalsMinNoise = 0.15;
 
+/// The noise level, as a fraction of the point spacing, up to which a cloud counts as clean
+/// (a noise-free sample of a CAD model: the generator's clean parts measure about 1e-5) for
+/// SegmentationParameters::provisional_points_clean. Real scans measure more (the depth
+/// camera's curvsurf_sample 0.037, PCL's stereo mug scene 0.088), and on the mug scene the
+/// smaller subsample turned the table into a cylinder (DECISIONS D45).
+constexpr double kCleanNoiseRatio = 0.02;
+
 /// Every parameter of the method, with the paper's defaults where it has one.
 struct SegmentationParameters
 {
@@ -75,10 +82,11 @@ struct SegmentationParameters
   /// and refined there by the nearest primitive; 0: on every point. At 1M points the pass
   /// takes a fifth of its time on every point, with the same segments (docs/SPEED.md).
   std::size_t provisional_points = 100000;
-  /// A clean cloud (measured noise at most kWideNormalsMinNoise of the spacing: its PCA
-  /// normals are right away from edges) makes them on at most this many points: at 100,000
-  /// points the 21 clean generator parts gave the same labels with 30,000 as with 100,000 in
-  /// 0.80 of the time, while the noisy ones lost (0.860 -> 0.841). 0: provisional_points.
+  /// A clean cloud (measured noise at most kCleanNoiseRatio of the spacing: a noise-free
+  /// sample, whose PCA normals are right away from edges) makes them on at most this many
+  /// points: at 100,000 points the 21 clean generator parts gave the same labels with 30,000
+  /// as with 100,000 in 0.80 of the time, while the noisy ones lost (0.860 -> 0.841), and so
+  /// did PCL's stereo mug scene (its table a cylinder). 0: provisional_points.
   std::size_t provisional_points_clean = 30000;
 
   // Algorithm 1.
