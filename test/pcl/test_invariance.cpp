@@ -152,6 +152,27 @@ TEST(InvarianceOfTheAdapter, SameResultAsTheCorePipeline)
   }
 }
 
+// The same at the default parameters, on a noisy part (the provisional pass, the wide
+// normals and the dense-noise rules all run).
+TEST(InvarianceOfTheAdapter, SameResultAsTheCorePipelineAtTheDefaults)
+{
+  hps::generator::GeneratorOptions options;
+  options.points = 15000;
+  options.noise = 0.002;
+  const auto m = hps::generator::generateModel("plate_holes", options);
+  const auto cloud = xyzCloud(m.points.positions);
+  std::vector<Eigen::Vector3d> as_float;
+  for (const auto& p : *cloud)
+    as_float.emplace_back(p.x, p.y, p.z);
+  const hps::PipelineResult core = hps::runSegmentationPipeline(as_float, {});
+  pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ> seg;
+  seg.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> clusters;
+  seg.extract(clusters);
+  EXPECT_EQ(seg.getPointLabels(), core.segmentation.labels);
+  EXPECT_EQ(clusters.size(), core.segmentation.segments.size());
+}
+
 TEST(InvarianceOfTheAdapter, PowerOfTwoScaleGivesTheSameLabels)
 {
   const auto m = hps_pcl_test::model("stepped_shaft", 4000);
