@@ -525,18 +525,8 @@ main(int argc, char** argv)
       output, [&] { hps::saveLabelledCloud(output, *cloud.points, labels, {}, binary); });
   if (!json_output.empty())
     writers.emplace_back(json_output, [&] {
-      hps::SegmentsDocument doc;
-      doc.input.path = input;
-      doc.input.points = cloud.points->size();
-      doc.input.valid_points = seg.getTreePointIndices().size();
-      doc.input.normals = use_normals ? "from file" : "estimated";
-      doc.input.bbox_diagonal = seg.getFrame().scale;
-      doc.input.noise_level = seg.getPointGeometry().noise_level;
-      doc.input.point_spacing = seg.getPointGeometry().spacing;
-      doc.segments = hps::segmentRecords(seg, *cloud.points, clusters);
-      doc.parameters = params;
-      doc.timings = seg.getTimings();
-      hps::writeSegmentsJson(json_output, doc);
+      hps::writeSegmentsJson(
+          json_output, hps::segmentsDocument(seg, *cloud.points, clusters, input, use_normals));
     });
   if (!tree_output.empty())
     writers.emplace_back(tree_output, [&] {

@@ -479,10 +479,7 @@ fitSavedSegments(const pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ>& se
                  const hps::SegmentationParameters& params,
                  hps_viewer::SavedSegmentation& saved)
 {
-  hps::SegmentFitOptions fit;
-  fit.primitives = params.primitives;
-  fit.selection.residual_floor = params.cost_floor;
-  fit.geometric_refinement = params.geometric_polish;
+  const hps::SegmentFitOptions fit = hps::segmentFitOptions(params);
   const hps::PointData& data = seg.getPointGeometry().data;
   saved.primitives.assign(saved.ids.size(), pcl::SegmentPrimitive());
   for (std::size_t s = 0; s < saved.ids.size(); ++s) {

@@ -113,6 +113,26 @@ segmentRecords(const pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ>& seg,
   return records;
 }
 
+SegmentsDocument
+segmentsDocument(const pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ>& seg,
+                 const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                 const std::vector<pcl::PointIndices>& clusters, const std::string& input_path,
+                 bool normals_from_file)
+{
+  SegmentsDocument doc;
+  doc.input.path = input_path;
+  doc.input.points = cloud.size();
+  doc.input.valid_points = seg.getTreePointIndices().size();
+  doc.input.normals = normals_from_file ? "from file" : "estimated";
+  doc.input.bbox_diagonal = seg.getFrame().scale;
+  doc.input.noise_level = seg.getPointGeometry().noise_level;
+  doc.input.point_spacing = seg.getPointGeometry().spacing;
+  doc.segments = segmentRecords(seg, cloud, clusters);
+  doc.parameters = seg.getParameters();
+  doc.timings = seg.getTimings();
+  return doc;
+}
+
 void
 writeAllOrNone(const std::vector<OutputWriter>& writers,
                const std::function<void(const std::string&)>& written)
@@ -191,18 +211,9 @@ runSegmentationJob(const LoadedCloud& cloud, const SegmentationParameters& param
     });
   if (!outputs.segments_json.empty())
     writers.emplace_back(outputs.segments_json, [&] {
-      SegmentsDocument doc;
-      doc.input.path = options.input_path;
-      doc.input.points = summary.points;
-      doc.input.valid_points = summary.valid_points;
-      doc.input.normals = summary.normals_from_file ? "from file" : "estimated";
-      doc.input.bbox_diagonal = seg.getFrame().scale;
-      doc.input.noise_level = seg.getPointGeometry().noise_level;
-      doc.input.point_spacing = seg.getPointGeometry().spacing;
-      doc.segments = segmentRecords(seg, *cloud.points, clusters);
-      doc.parameters = params;
-      doc.timings = summary.timings;
-      writeSegmentsJson(outputs.segments_json, doc);
+      writeSegmentsJson(outputs.segments_json,
+                        segmentsDocument(seg, *cloud.points, clusters, options.input_path,
+                                         summary.normals_from_file));
     });
   start = std::chrono::steady_clock::now();
   try {

@@ -111,17 +111,14 @@ HierarchicalSegmentationState::setPoints(std::size_t input_size, pcl::Indices ro
 {
   invalidate();
   input_size_ = input_size;
-  // The core computes around the bounding-box centre in units of its diagonal: positions far
-  // from the origin or in any unit give the same framed points (normalised_frame.h).
-  frame_ = hps::NormalisedFrame::of(positions);
-  std::vector<Eigen::Vector3d> framed(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    framed[i] = frame_.toFrame(positions[i]);
-  // Tree point p is the order's p-th row: the stages read neighbours near in memory.
-  const std::vector<hps::PointIndex> order = hps::processingOrder(framed);
-  framed_ = hps::gatherInOrder(framed, order);
-  rows_ = hps::gatherInOrder(rows, order);
-  normals_ = hps::gatherInOrder(normals, order);
+  // The core computes around the bounding-box centre in units of its diagonal (positions far
+  // from the origin or in any unit give the same framed points), and on the points in its
+  // processing order: tree point p is row input_index[p].
+  hps::FramedCloud cloud = hps::frameForProcessing(positions);
+  frame_ = cloud.frame;
+  framed_ = std::move(cloud.positions);
+  rows_ = hps::gatherInOrder(rows, cloud.input_index);
+  normals_ = hps::gatherInOrder(normals, cloud.input_index);
   tree_point_of_.assign(input_size, -1);
   for (std::size_t p = 0; p < rows_.size(); ++p)
     tree_point_of_[static_cast<std::size_t>(rows_[p])] = static_cast<pcl::index_t>(p);
@@ -324,9 +321,10 @@ HierarchicalSegmentationState::refineSelection(hps::NodeId node,
     movable[l] = true;
   hps::BoundaryRefinementOptions options;
   options.max_rounds = std::max(params.refinement_rounds, 1);
-  options.fit.primitives = params.primitives;
-  options.fit.selection.residual_floor = params.cost_floor;
-  options.fit.geometric_refinement = false; // as segmentTree's rounds: distances only
+  options.fit = hps::segmentFitOptions(params);
+  // Closed forms only: a wheel step in the viewer must answer at once (segmentTree's rounds
+  // polish theirs, refinementOptions in segmentation_pipeline.cpp).
+  options.fit.geometric_refinement = false;
   options.threads = params.threads;
   try {
     hps::refineBoundaries(geometry_.data, geometry_.graph, labels, options, &movable);

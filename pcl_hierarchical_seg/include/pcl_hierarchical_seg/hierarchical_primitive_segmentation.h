@@ -385,7 +385,7 @@ public:
     return state_.rows();
   }
   /// The tree point of an input point (getTreePointIndices()[p] == index), or -1 for a
-  /// skipped point or without a tree.
+  /// skipped or not indexed point, or before the first extract().
   std::int64_t
   getTreePointOfIndex(pcl::index_t index) const
   {

@@ -561,11 +561,7 @@ fitSinglePrimitive(const std::vector<Eigen::Vector3d>& cloud, const Primitive& t
     out.errors = parameterErrors(out.fitted, truth, out.diagonal, out.centroid);
   }
   // The options segmentTree() fits every segment with.
-  SegmentFitOptions options;
-  options.primitives = params.primitives;
-  options.selection.residual_floor = params.cost_floor;
-  options.geometric_refinement = params.geometric_polish;
-  out.selected = fitSegment(all, options);
+  out.selected = fitSegment(all, segmentFitOptions(params));
   if (out.selected.ok()) {
     out.selected.primitive = frame.toInput(out.selected.primitive);
     out.selected.residual = frame.residualToInput(out.selected.residual);

@@ -170,18 +170,10 @@ DistanceGradient::operator()(const Eigen::Vector3d& p, Eigen::Matrix<double, 7, 
   case PrimitiveType::Torus: {
     const Torus& s = std::get<Torus>(primitive_);
     const Meridian m = meridianOf(p - s.center, s.axis_dir);
-    // The nearer of the two points of the circular axis in p's meridian plane, chosen as
-    // Torus::signedDistance chooses it (always the near one unless R < r).
-    const double near =
-        std::sqrt((m.rho - s.major_radius) * (m.rho - s.major_radius) + m.h * m.h);
-    const bool ring = s.minor_radius >= 0 && s.major_radius >= s.minor_radius;
-    const double far =
-        ring ? near
-             : std::sqrt((m.rho + s.major_radius) * (m.rho + s.major_radius) + m.h * m.h);
-    const double side =
-        ring || std::abs(near - s.minor_radius) <= std::abs(far - s.minor_radius) ? 1 : -1;
+    // The point of the circular axis Torus::signedDistance measures from.
+    const CircularAxisFoot foot = circularAxisFoot(s, m);
+    const double side = foot.side, len = foot.distance;
     const Eigen::Vector3d q = p - (s.center + side * s.major_radius * m.radial);
-    const double len = side > 0 ? near : far;
     const Eigen::Vector3d n = len > 0 ? Eigen::Vector3d(q / len) : s.axis_dir;
     g.head<3>() = -n;
     const double tilt = side * s.major_radius * n.dot(s.axis_dir);

@@ -99,11 +99,10 @@ denseNoiseLevel(const std::vector<Eigen::Vector3d>& positions,
     stride = std::ceil(stride * (ratio / kDenseNoiseRatio) * (ratio / kDenseNoiseRatio));
     if (positions.size() / static_cast<std::size_t>(stride) < kMinPoints)
       break;
-    std::vector<Eigen::Vector3d> sub_positions, sub_normals;
-    for (const PointIndex i : zOrderStride(positions, static_cast<std::size_t>(stride))) {
-      sub_positions.push_back(positions[i]);
-      sub_normals.push_back(normals[i]);
-    }
+    const std::vector<PointIndex> chosen =
+        zOrderStride(positions, static_cast<std::size_t>(stride));
+    const std::vector<Eigen::Vector3d> sub_positions = gatherInOrder(positions, chosen);
+    const std::vector<Eigen::Vector3d> sub_normals = gatherInOrder(normals, chosen);
     const KnnTable table = computeKnnTable(sub_positions, std::max(k, k_spacing), threads);
     spacing = medianNeighbourDistance(table, k_spacing);
     noise = noiseLevel(quadricResiduals(sub_positions, sub_normals, table, k, threads));

@@ -90,13 +90,24 @@ validateParameters(const SegmentationParameters& p)
     fail("provisional_points_clean must be 0 (as provisional_points) or at least 2");
 }
 
+FramedCloud
+frameForProcessing(const std::vector<Eigen::Vector3d>& input_positions)
+{
+  FramedCloud c;
+  c.frame = NormalisedFrame::of(input_positions);
+  std::vector<Eigen::Vector3d> framed(input_positions.size());
+  for (std::size_t i = 0; i < framed.size(); ++i)
+    framed[i] = c.frame.toFrame(input_positions[i]);
+  c.input_index = processingOrder(framed);
+  c.positions = gatherInOrder(framed, c.input_index);
+  return c;
+}
+
 std::size_t
 knnColumns(const SegmentationParameters& params)
 {
   return std::max(params.k_graph, params.k_normals);
 }
-
-namespace {
 
 SegmentFitOptions
 segmentFitOptions(const SegmentationParameters& params)
@@ -108,16 +119,17 @@ segmentFitOptions(const SegmentationParameters& params)
   return fit;
 }
 
+namespace {
+
 BoundaryRefinementOptions
 refinementOptions(const SegmentationParameters& params)
 {
   BoundaryRefinementOptions ro;
   ro.max_rounds = params.refine ? params.refinement_rounds : 0;
-  ro.fit = segmentFitOptions(params);
   // Each round's primitives polished as the reported ones are: a closed form fitted to a
   // noisy fillet or a thin band misplaces the boundary by its own error (clean generator
   // parts 0.983 -> 0.993 mIoU, Fit4CAD 0.767 -> 0.782; docs/SEGMENTATION.md).
-  ro.fit.geometric_refinement = params.geometric_polish;
+  ro.fit = segmentFitOptions(params);
   ro.margin_factor = params.refinement_margin;
   ro.threads = params.threads;
   // Algorithm 2, with fragments (segments too small to be a feature) dissolved into their
@@ -434,23 +446,20 @@ runSegmentationPipeline(const std::vector<Eigen::Vector3d>& input_positions,
     throw std::invalid_argument("runSegmentationPipeline: the cloud is empty");
   PipelineResult r;
   auto clock = std::chrono::steady_clock::now();
-  const NormalisedFrame frame = NormalisedFrame::of(input_positions);
-  std::vector<Eigen::Vector3d> framed(input_positions.size());
-  for (std::size_t i = 0; i < framed.size(); ++i)
-    framed[i] = frame.toFrame(input_positions[i]);
-  if (input_normals && input_normals->size() != framed.size())
+  if (input_normals && input_normals->size() != input_positions.size())
     throw std::invalid_argument(
         "runSegmentationPipeline: " + std::to_string(input_normals->size()) + " normals for " +
-        std::to_string(framed.size()) + " points");
-  r.input_index = processingOrder(framed);
-  framed = gatherInOrder(framed, r.input_index);
+        std::to_string(input_positions.size()) + " points");
+  FramedCloud cloud = frameForProcessing(input_positions);
+  const NormalisedFrame& frame = cloud.frame;
+  r.input_index = std::move(cloud.input_index);
   {
     const std::vector<Eigen::Vector3d> normals =
         input_normals ? gatherInOrder(*input_normals, r.input_index)
                       : std::vector<Eigen::Vector3d>();
-    const KnnTable table = computeKnnTable(framed, knnColumns(params), params.threads);
+    const KnnTable table = computeKnnTable(cloud.positions, knnColumns(params), params.threads);
     r.timings.knn = lap(clock);
-    r.geometry = computePointGeometry(std::move(framed), frame, table, params,
+    r.geometry = computePointGeometry(std::move(cloud.positions), frame, table, params,
                                       input_normals ? &normals : nullptr, &r.timings);
   }
   adoptProvisionalPrimitiveNormals(r.geometry, params, &r.timings);

@@ -9,12 +9,21 @@
 
 namespace hps {
 
+CircularAxisFoot
+circularAxisFoot(const Torus& t, const Meridian& m)
+{
+  const double near =
+      std::sqrt((m.rho - t.major_radius) * (m.rho - t.major_radius) + m.h * m.h);
+  if (t.minor_radius >= 0 && t.major_radius >= t.minor_radius)
+    return { 1, near };
+  const double far = std::sqrt((m.rho + t.major_radius) * (m.rho + t.major_radius) + m.h * m.h);
+  if (std::abs(near - t.minor_radius) <= std::abs(far - t.minor_radius))
+    return { 1, near };
+  return { -1, far };
+}
+
 namespace {
-/// The nearest point of the circular axis to p, and p's distance to it. The meridian
-/// half-plane through p meets the circular axis at +R and, reflected, at -R; the second
-/// matters only for spindle tori (R < r): otherwise near + far >= 2R >= 2r (the triangle
-/// inequality) and far >= near (R >= r >= 0), so |near - r| <= |far - r| always and far is not
-/// computed.
+/// The nearest point of the circular axis to p (circularAxisFoot), and p's distance to it.
 struct NearestOnAxis
 {
   Eigen::Vector3d point;
@@ -25,15 +34,8 @@ NearestOnAxis
 nearestOnCircularAxis(const Torus& t, const Eigen::Vector3d& p)
 {
   const Meridian m = meridianOf(p - t.center, t.axis_dir);
-  const double h = m.h, rho = m.rho;
-  const Eigen::Vector3d& radial = m.radial;
-  const double near = std::sqrt((rho - t.major_radius) * (rho - t.major_radius) + h * h);
-  if (t.minor_radius >= 0 && t.major_radius >= t.minor_radius)
-    return { t.center + t.major_radius * radial, near };
-  const double far = std::sqrt((rho + t.major_radius) * (rho + t.major_radius) + h * h);
-  if (std::abs(near - t.minor_radius) <= std::abs(far - t.minor_radius))
-    return { t.center + t.major_radius * radial, near };
-  return { t.center - t.major_radius * radial, far };
+  const CircularAxisFoot foot = circularAxisFoot(t, m);
+  return { t.center + foot.side * t.major_radius * m.radial, foot.distance };
 }
 
 /// Torus through the points given the signed minor radius r_d (= 1 / kappa): each point

@@ -185,6 +185,22 @@ struct PointGeometry
 /// A k-NN search of the framed positions: the table of their k nearest neighbours.
 using KnnSearch = std::function<KnnTable(std::size_t k)>;
 
+/// A cloud as the stages take it: the frame of its bounding box, its points in that frame
+/// and in processingOrder (spatial_order.h), and the input index of each.
+struct FramedCloud
+{
+  NormalisedFrame frame;
+  std::vector<PointIndex> input_index;
+  std::vector<Eigen::Vector3d> positions;
+};
+FramedCloud
+frameForProcessing(const std::vector<Eigen::Vector3d>& input_positions);
+
+/// The options of a segment's fit as the final segmentation makes it: the enabled types, the
+/// residual floor and the polish.
+SegmentFitOptions
+segmentFitOptions(const SegmentationParameters& params);
+
 /// Columns of the k-NN table computePointGeometry reads: max(k_graph, k_normals).
 std::size_t
 knnColumns(const SegmentationParameters& params);

@@ -3,6 +3,7 @@
 /// \brief The torus primitive (paper section 4.4, with the residual and sign errata fixed).
 
 #include <pcl_hierarchical_seg/core/fit_status.h>
+#include <pcl_hierarchical_seg/core/linear_algebra.h>
 #include <pcl_hierarchical_seg/core/point_subset.h>
 
 #include <Eigen/Core>
@@ -29,6 +30,20 @@ struct Torus
   Eigen::Vector3d
   normalAt(const Eigen::Vector3d& p) const;
 };
+
+/// Which point of the circular axis a point's distance to the surface is measured from. The
+/// point's meridian half-plane meets the circular axis at +R along `radial` (side 1) and,
+/// reflected, at -R (side -1); the second can be the nearer on the surface only for a
+/// spindle torus (R < r): otherwise near + far >= 2R >= 2r (the triangle inequality) and
+/// far >= near, so |near - r| <= |far - r| always, and far is not computed.
+struct CircularAxisFoot
+{
+  double side;     ///< 1 or -1
+  double distance; ///< from the point to that circle point
+};
+/// \param m the point's meridian about t.center and t.axis_dir
+CircularAxisFoot
+circularAxisFoot(const Torus& t, const Meridian& m);
 
 /// Torus fit: two estimates, the one with the lower geometric residual returned.
 /// - The paper's (section 4.4), from normals and signed principal curvatures: the minor

@@ -118,6 +118,15 @@ segmentRecords(const pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ>& seg,
                const pcl::PointCloud<pcl::PointXYZ>& cloud,
                const std::vector<pcl::PointIndices>& clusters);
 
+/// The SEGMENTS.json of the last extract() on `cloud`, read from `input_path`: the input as
+/// the segmentation saw it (points, valid points, where the normals came from, the diagonal,
+/// the measured noise level and spacing), the segments, the parameters and the stage times.
+SegmentsDocument
+segmentsDocument(const pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ>& seg,
+                 const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                 const std::vector<pcl::PointIndices>& clusters, const std::string& input_path,
+                 bool normals_from_file);
+
 /// One output: its path and the function that writes it (atomically).
 using OutputWriter = std::pair<std::string, std::function<void()>>;
 
