@@ -117,14 +117,12 @@ TEST(GeometrySubsample, AProvisionalSegmentationOnASubsampleServesTheWholeCloud)
     all.provisional_points = 0;
     quarter.provisional_points = 10000;
     const hps_test::TwoRuns r = hps_test::runBoth(m, all, quarter);
-    const hps::PipelineResult &a = r.a, &b = r.b;
-    const double miou_a = r.miou_a, miou_b = r.miou_b;
     std::printf("[%s, 40k] provisional pass on all points: %zu segments, mIoU %.3f (%.2f s); "
                 "on 10k: %zu, %.3f (%.2f s)\n",
-                name, a.segmentation.segments.size(), miou_a, a.timings.primitive_normals,
-                b.segmentation.segments.size(), miou_b, b.timings.primitive_normals);
-    EXPECT_GE(miou_b, miou_a - 0.03);
-    EXPECT_GE(miou_b, 0.9);
+                name, r.a.segmentation.segments.size(), r.miou_a, r.a.timings.primitive_normals,
+                r.b.segmentation.segments.size(), r.miou_b, r.b.timings.primitive_normals);
+    EXPECT_GE(r.miou_b, r.miou_a - 0.03);
+    EXPECT_GE(r.miou_b, 0.9);
     if (std::string(name) == "plate_holes") {
       // The parameter is read: a subsample too small to hold the part's faces gives the final
       // tree other normals (on all points and on 10k, the same provisional faces give the
@@ -132,7 +130,7 @@ TEST(GeometrySubsample, AProvisionalSegmentationOnASubsampleServesTheWholeCloud)
       hps::SegmentationParameters tiny;
       tiny.provisional_points = 300;
       const hps::PipelineResult c = hps::runSegmentationPipeline(m.points.positions, tiny);
-      EXPECT_NE(a.geometry.data.normals, c.geometry.data.normals);
+      EXPECT_NE(r.a.geometry.data.normals, c.geometry.data.normals);
     }
   }
 }

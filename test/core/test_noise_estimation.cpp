@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -50,11 +49,7 @@ measure(const NoisyPlane& p)
       hps::estimateNormals(p.positions, table, np).normals;
   Measured m;
   m.noise = hps::noiseLevel(hps::quadricResiduals(p.positions, normals, table, 20));
-  std::vector<double> d(p.positions.size());
-  for (std::size_t i = 0; i < d.size(); ++i)
-    d[i] = std::sqrt(static_cast<double>(table.sqDistanceRow(i)[9]));
-  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-  m.spacing = d[d.size() / 2];
+  m.spacing = hps::medianNeighbourDistance(table, 10); // as computePointGeometry measures it
   m.dense = hps::denseNoiseLevel(p.positions, normals, m.noise, m.spacing, 20, 10);
   return m;
 }

@@ -78,14 +78,12 @@ TEST(WideNormals, ADenseNoisyPartKeepsItsHoleWalls)
   off.k_normals_wide = 0;
   on.k_normals_wide = 40;
   const hps_test::TwoRuns r = hps_test::runBoth(m, off, on);
-  const hps::PipelineResult &a = r.a, &b = r.b;
-  const double miou_a = r.miou_a, miou_b = r.miou_b;
   const std::size_t truth = m.patches.size();
   std::printf("[plate_holes, 100k, 0.2 %% noise] %zu true segments; k 20 normals: %zu "
               "segments, mIoU %.3f; wide normals: %zu, %.3f\n",
-              truth, a.segmentation.segments.size(), miou_a, b.segmentation.segments.size(),
-              miou_b);
-  EXPECT_GT(miou_b, miou_a + 0.05);
-  EXPECT_GE(miou_b, 0.84);
-  EXPECT_LE(b.segmentation.segments.size(), truth + 2);
+              truth, r.a.segmentation.segments.size(), r.miou_a,
+              r.b.segmentation.segments.size(), r.miou_b);
+  EXPECT_GT(r.miou_b, r.miou_a + 0.05);
+  EXPECT_GE(r.miou_b, 0.84);
+  EXPECT_LE(r.b.segmentation.segments.size(), truth + 2);
 }

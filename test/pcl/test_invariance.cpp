@@ -129,48 +129,50 @@ TEST(InvarianceOfTheAdapter, ShuffledFloatCloudSegmentsAlike)
   EXPECT_EQ(matchedMeanIou(reference, clusters, n), 1.0);
 }
 
+/// The class and the core pipeline on the same float cloud: the same labels and segments.
+void
+expectTheCorePipelinesResult(const std::vector<Eigen::Vector3d>& positions,
+                             const hps::SegmentationParameters& params)
+{
+  const auto cloud = xyzCloud(positions);
+  std::vector<Eigen::Vector3d> as_float;
+  for (const auto& p : *cloud)
+    as_float.emplace_back(p.x, p.y, p.z);
+  const hps::PipelineResult core = hps::runSegmentationPipeline(as_float, params);
+  pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ> seg;
+  seg.setInputCloud(cloud);
+  seg.setParameters(params);
+  std::vector<pcl::PointIndices> clusters;
+  seg.extract(clusters);
+  EXPECT_EQ(seg.getPointLabels(), core.segmentation.labels);
+  EXPECT_EQ(clusters.size(), core.segmentation.segments.size());
+}
+
 TEST(InvarianceOfTheAdapter, SameResultAsTheCorePipeline)
 {
   // Near the origin and 100 diagonals away: the class adds nothing to the core's result.
   const auto m = hps_pcl_test::model("plate_holes", 6000);
   for (const double distance : { 0.0, 100.0 }) {
+    SCOPED_TRACE(std::to_string(distance) + " diagonals away");
     std::vector<Eigen::Vector3d> positions = m.points.positions;
     for (auto& p : positions)
       p += distance * m.bbox_diagonal * Eigen::Vector3d(1, -0.6, 0.8).normalized();
-    const auto cloud = xyzCloud(positions);
-    std::vector<Eigen::Vector3d> as_float;
-    for (const auto& p : *cloud)
-      as_float.emplace_back(p.x, p.y, p.z);
-    const hps::PipelineResult core = hps::runSegmentationPipeline(as_float, fastParameters());
-    pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ> seg;
-    seg.setInputCloud(cloud);
-    seg.setParameters(fastParameters());
-    std::vector<pcl::PointIndices> clusters;
-    seg.extract(clusters);
-    EXPECT_EQ(seg.getPointLabels(), core.segmentation.labels) << distance << " diagonals away";
-    EXPECT_EQ(clusters.size(), core.segmentation.segments.size());
+    expectTheCorePipelinesResult(positions, fastParameters());
   }
 }
 
-// The same at the default parameters, on a noisy part (the provisional pass, the wide
-// normals and the dense-noise rules all run).
+// The same at the default parameters, on a noisy part: the provisional pass runs, and the
+// wide normals (checked: the part's noise is over their threshold).
 TEST(InvarianceOfTheAdapter, SameResultAsTheCorePipelineAtTheDefaults)
 {
   hps::generator::GeneratorOptions options;
   options.points = 15000;
   options.noise = 0.002;
   const auto m = hps::generator::generateModel("plate_holes", options);
-  const auto cloud = xyzCloud(m.points.positions);
-  std::vector<Eigen::Vector3d> as_float;
-  for (const auto& p : *cloud)
-    as_float.emplace_back(p.x, p.y, p.z);
-  const hps::PipelineResult core = hps::runSegmentationPipeline(as_float, {});
-  pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ> seg;
-  seg.setInputCloud(cloud);
-  std::vector<pcl::PointIndices> clusters;
-  seg.extract(clusters);
-  EXPECT_EQ(seg.getPointLabels(), core.segmentation.labels);
-  EXPECT_EQ(clusters.size(), core.segmentation.segments.size());
+  const hps::PipelineResult r = hps::runSegmentationPipeline(m.points.positions, {});
+  EXPECT_GT(r.geometry.noise_level, hps::kWideNormalsMinNoise * r.geometry.spacing);
+  EXPECT_GT(r.timings.primitive_normals, 0);
+  expectTheCorePipelinesResult(m.points.positions, {});
 }
 
 TEST(InvarianceOfTheAdapter, PowerOfTwoScaleGivesTheSameLabels)

@@ -65,6 +65,16 @@ TEST(SegmentationJob, WritesEveryOutputAndSummarises)
   EXPECT_LT(doc.input.point_spacing, 0.1);
   EXPECT_GE(doc.input.noise_level, 0);
   EXPECT_LT(doc.input.noise_level, doc.input.point_spacing);
+  // Exactly what the class measures on the same cloud (a sparse box measures its sampling at
+  // edges as noise: 1.7e-3 of the diagonal, against a spacing of 4e-2).
+  pcl::HierarchicalPrimitiveSegmentation<pcl::PointXYZ> seg;
+  seg.setInputCloud(cloud.points);
+  seg.setInputNormals(cloud.normals);
+  seg.setParameters(twoThreads());
+  std::vector<pcl::PointIndices> clusters;
+  seg.extract(clusters);
+  EXPECT_EQ(doc.input.noise_level, seg.getPointGeometry().noise_level);
+  EXPECT_EQ(doc.input.point_spacing, seg.getPointGeometry().spacing);
   EXPECT_EQ(doc.segments.size(), s.segments);
   EXPECT_EQ(hps::readTreeJson(outputs.tree_json).point_count, 1500u);
   EXPECT_EQ(hps::loadCloud(outputs.labelled_cloud).points->size(), 1500u);
