@@ -30,7 +30,7 @@ if(TARGET hps_segment)
 endif()
 
 add_executable(hps_bench_knn knn_benchmark.cpp)
-target_link_libraries(hps_bench_knn PRIVATE pcl_hierarchical_seg hps_generator pcl_kdtree
+target_link_libraries(hps_bench_knn PRIVATE pcl_hierarchical_seg hps_generator pcl_kdtree pcl_io
                       OpenMP::OpenMP_CXX)
 target_compile_definitions(hps_bench_knn PRIVATE HPS_DEFAULT_DATA_DIR="${HPS_BENCH_DATA_DIR}")
 hps_set_warnings(hps_bench_knn)

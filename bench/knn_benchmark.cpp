@@ -5,12 +5,20 @@
 // the generator's random order and in Morton (Z-order) order. Median of R runs, wall time.
 //
 //   hps_bench_knn [--points 1000000] [--model stepped_shaft] [--k 20] [--threads 2]
-//                 [--runs 3] [--csv FILE]
+//                 [--runs 3] [--csv FILE] [--cloud FILE.pcd]
+//
+// --cloud: a PCD file's finite points instead of a generated part. Last, the core's table as
+// runSegmentationPipeline makes it (in the frame, in processing order) against the adapter's
+// on the same points: on a pixel grid, whose neighbours tie exactly, round-off ranks them
+// differently in the two units (docs/ARCHITECTURE.md, "Known limit").
 #include <pcl_hierarchical_seg/core/neighbour_graph.h>
+#include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/core/spatial_order.h>
 #include <pcl_hierarchical_seg/generator/generator.h>
 #include <pcl_hierarchical_seg/neighbour_search.h>
 
+#include <pcl/common/point_tests.h>
+#include <pcl/io/pcd_io.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -46,6 +54,7 @@ struct Args
   int threads = 2;
   std::size_t runs = 3;
   std::string csv;
+  std::string cloud; ///< a PCD file instead of a generated part
 };
 
 Args
@@ -66,9 +75,11 @@ parse(int argc, char** argv)
       a.runs = std::stoul(args.value());
     else if (args.is("--csv"))
       a.csv = args.value();
+    else if (args.is("--cloud"))
+      a.cloud = args.value();
     else if (args.is("-h") || args.is("--help")) {
       std::printf("hps_bench_knn [--points N] [--model NAME] [--k K] [--threads T] [--runs R] "
-                  "[--csv FILE]\n");
+                  "[--csv FILE] [--cloud FILE.pcd]\n");
       std::exit(0);
     } else
       args.unknown();
@@ -180,10 +191,19 @@ main(int argc, char** argv)
     options.points = args.points;
     // Rounded to float, as a PCD file holds them: the core and the adapter then see the very
     // same coordinates.
-    std::vector<Eigen::Vector3d> random_order =
-        hps::generator::generateModel(args.model, options).points.positions;
-    for (Eigen::Vector3d& p : random_order)
-      p = p.cast<float>().cast<double>();
+    std::vector<Eigen::Vector3d> random_order;
+    if (args.cloud.empty()) {
+      random_order = hps::generator::generateModel(args.model, options).points.positions;
+      for (Eigen::Vector3d& p : random_order)
+        p = p.cast<float>().cast<double>();
+    } else {
+      pcl::PointCloud<pcl::PointXYZ> file;
+      if (pcl::io::loadPCDFile(args.cloud, file) != 0)
+        throw std::invalid_argument("cannot read " + args.cloud);
+      for (const pcl::PointXYZ& p : file)
+        if (pcl::isFinite(p))
+          random_order.emplace_back(p.x, p.y, p.z);
+    }
     std::vector<double> sort_times;
     std::vector<Eigen::Vector3d> morton_order;
     for (std::size_t r = 0; r < args.runs; ++r) {
@@ -192,7 +212,8 @@ main(int argc, char** argv)
       sort_times.push_back(since(start));
     }
     std::printf("hps_bench_knn: %s, %zu points, k = %zu, %d threads, median of %zu runs\n",
-                args.model.c_str(), args.points, args.k, args.threads, args.runs);
+                args.cloud.empty() ? args.model.c_str() : args.cloud.c_str(),
+                random_order.size(), args.k, args.threads, args.runs);
     std::printf("  Morton sort of the positions: %.3f s\n", median(sort_times));
     std::printf("  %-24s %-7s %9s %9s %9s %9s %9s %8s\n", "method", "order", "build s",
                 "query s", "total s", "min s", "max s", "agree");
@@ -268,6 +289,24 @@ main(int argc, char** argv)
               << ',' << agree << '\n';
       }
     }
+    // The two back ends as the pipeline and the class run them, on the same points.
+    const hps::FramedCloud framed = hps::frameForProcessing(random_order);
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const hps::PointIndex i : framed.input_index)
+      cloud->push_back(pcl::PointXYZ(static_cast<float>(random_order[i].x()),
+                                     static_cast<float>(random_order[i].y()),
+                                     static_cast<float>(random_order[i].z())));
+    pcl::Indices indices(cloud->size());
+    std::iota(indices.begin(), indices.end(), 0);
+    const hps::KnnTable in_frame = hps::computeKnnTable(framed.positions, args.k, args.threads);
+    const hps::KnnTable in_input =
+        hps::computeKnnTable<pcl::PointXYZ>(*cloud, indices, args.k, nullptr, args.threads);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < in_frame.size(); ++i)
+      differ += !std::equal(in_frame.row(i), in_frame.row(i) + in_frame.k, in_input.row(i));
+    std::printf("  the core's table in the frame against the adapter's in input units: %zu of "
+                "%zu rows differ\n",
+                differ, in_frame.size());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "[hps_bench_knn] %s\n", e.what());
     return 1;
