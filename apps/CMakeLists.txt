@@ -1,9 +1,14 @@
 # Command-line apps: one source file each, no algorithm inside (that lives in the libraries).
 #
+# Their large allocations go on transparent huge pages (common/huge_page_allocation.cpp,
+# docs/SPEED.md): an object library, so that its operator new is always linked in.
+add_library(hps_huge_pages OBJECT common/huge_page_allocation.cpp)
+hps_set_warnings(hps_huge_pages)
+#
 # hps_add_app(<name> <source> <libraries>...) builds the executable <name> from <source>,
 # links it to <libraries>, turns our warnings on and installs it into bin/.
 function(hps_add_app name source)
-  add_executable(${name} ${source})
+  add_executable(${name} ${source} $<TARGET_OBJECTS:hps_huge_pages>)
   target_link_libraries(${name} PRIVATE ${ARGN})
   hps_set_warnings(${name})
   install(TARGETS ${name} RUNTIME DESTINATION bin)

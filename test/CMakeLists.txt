@@ -25,6 +25,11 @@ endfunction()
 hps_add_test_suite(hps_core_tests core hps_core hps_generator)
 hps_add_test_suite(hps_generator_tests generator hps_generator nlohmann_json::nlohmann_json)
 hps_add_test_suite(hps_pcl_tests pcl pcl_hierarchical_seg hps_generator nlohmann_json::nlohmann_json)
+# The apps' operator new (apps/common), linked in as the apps link it.
+if(TARGET hps_huge_pages)
+  hps_add_test_suite(hps_app_support_tests app_support)
+  target_sources(hps_app_support_tests PRIVATE $<TARGET_OBJECTS:hps_huge_pages>)
+endif()
 
 # Command-line and packaging tests (shell scripts in apps/), run against the built apps.
 file(GLOB HPS_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.sh)
