@@ -13,6 +13,11 @@ foreach(tool shrec fit4cad)
   target_compile_definitions(hps_eval_${tool} PRIVATE HPS_DEFAULT_DATA_DIR="${HPS_BENCH_DATA_DIR}")
   hps_set_warnings(hps_eval_${tool})
 endforeach()
+# Clouds sampled from the CAD meshes (no labels; io/mesh_io.h reads STL through PCL).
+add_executable(hps_eval_meshes evaluate_meshes.cpp)
+target_link_libraries(hps_eval_meshes PRIVATE pcl_hierarchical_seg)
+target_compile_definitions(hps_eval_meshes PRIVATE HPS_DEFAULT_DATA_DIR="${HPS_BENCH_DATA_DIR}")
+hps_set_warnings(hps_eval_meshes)
 # --set NAME=VALUE (bench_settings.h) reads the library's parameter table (io/config.h).
 target_link_libraries(hps_eval_fit4cad PRIVATE pcl_hierarchical_seg)
 target_link_libraries(hps_eval_generator PRIVATE pcl_hierarchical_seg)

@@ -2,8 +2,11 @@
 // the real formats to a temporary directory, malformed ones, and a smoke test on the shared
 // data that skips when it is absent.
 #include <pcl_hierarchical_seg/core/dataset_readers.h>
+#include <pcl_hierarchical_seg/core/mesh_sampling.h>
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cmath>
@@ -449,4 +452,51 @@ TEST(DatasetReadersRealData, ShrecTrainingClouds)
         ASSERT_GT((p - cone.apex).dot(cone.axis_dir), 0);
     }
   }
+}
+
+// OFF meshes (core/mesh_sampling.h): a unit cube's six quads, with a comment, a blank line
+// and "OFF" on the counts' line, become twelve triangles.
+TEST_F(DatasetReaders, OffMesh)
+{
+  const std::string path = write("cube.off", "OFF 8 6 0\n"
+                                             "# a unit cube\n"
+                                             "0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
+                                             "\n"
+                                             "0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+                                             "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n"
+                                             "4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n");
+  const hps::TriangleMesh mesh = hps::readOffMesh(path);
+  ASSERT_EQ(mesh.vertices.size(), 8u);
+  ASSERT_EQ(mesh.triangles.size(), 12u);
+  EXPECT_EQ(mesh.vertices[6], Eigen::Vector3d(1, 1, 1));
+  // The first quad's fan: (0 3 2) and (0 2 1).
+  EXPECT_EQ(mesh.triangles[0], Eigen::Vector3i(0, 3, 2));
+  EXPECT_EQ(mesh.triangles[1], Eigen::Vector3i(0, 2, 1));
+  double area = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    area += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                      .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                      .norm();
+  EXPECT_NEAR(area, 6.0, 1e-12);
+}
+
+TEST_F(DatasetReaders, OffMeshErrors)
+{
+  const std::string header = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n";
+  expectFormatError([&] { hps::readOffMesh(dir() + "/missing.off"); }, 0, "cannot open");
+  expectFormatError([&] { hps::readOffMesh(write("a.off", "PLY\n3 1 0\n")); }, 1,
+                    "not an OFF file");
+  expectFormatError([&] { hps::readOffMesh(write("b.off", "OFF\n3\n")); }, 2,
+                    "vertex and the face count");
+  expectFormatError([&] { hps::readOffMesh(write("c.off", "OFF\n3 1 0\n0 0 0\n1 0\n")); }, 4,
+                    "three coordinates");
+  expectFormatError([&] { hps::readOffMesh(write("d.off", "OFF\n3 1 0\n0 0 0\n1 x 0\n")); }, 4,
+                    "'x' is not a coordinate");
+  expectFormatError([&] { hps::readOffMesh(write("e.off", header + "3 0 1 3\n")); }, 6,
+                    "out of range");
+  expectFormatError([&] { hps::readOffMesh(write("f.off", header + "2 0 1\n")); }, 6,
+                    "at least three");
+  expectFormatError([&] { hps::readOffMesh(write("g.off", header)); }, 5, "ends before face 1");
+  expectFormatError([&] { hps::readOffMesh(write("h.off", "OFF\n1 0 0\n0 inf 0\n")); }, 3,
+                    "not finite");
 }
