@@ -6,6 +6,7 @@
 #include <pcl_hierarchical_seg/hierarchical_primitive_segmentation.h>
 #include <pcl_hierarchical_seg/io/cloud_io.h>
 #include <pcl_hierarchical_seg/io/config.h>
+#include <pcl_hierarchical_seg/io/mesh_io.h>
 #include <pcl_hierarchical_seg/io/segment_json.h>
 #include <pcl_hierarchical_seg/io/segmentation_job.h>
 
@@ -15,6 +16,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -129,7 +131,8 @@ printHelp(const char* program)
       "tree.\n\n");
   print_info("Syntax is: %s INPUT -o OUTPUT.pcd [options]\n", program);
   print_info("  INPUT is a .pcd (any point type with x y z; normal_x/y/z are used), .ply, or\n"
-             "  .xyz/.txt (x y z [nx ny nz] a line) cloud. Options:\n");
+             "  .xyz/.txt (x y z [nx ny nz] a line) cloud, or an .stl/.off mesh, sampled\n"
+             "  uniformly by area (--mesh-points; OUTPUT then holds the samples). Options:\n");
   printOption("-o OUTPUT.pcd", "the labelled cloud: x y z rgb label, one point per input");
   printOption("", "point in input order; label 4294967295 where there is no segment");
   printOption("--json FILE.json", "the segments: type, named parameters, PCL coefficients,");
@@ -137,6 +140,7 @@ printHelp(const char* program)
   printOption("--tree-out FILE.json", "the cluster tree of Algorithm 1 (inner nodes)");
   printOption("--dendrogram-out F", "a picture of the tree's last 300 merges, .png or .svg");
   printOption("--ascii", "write an ASCII PCD", "binary");
+  printOption("--mesh-points N", "points sampled from an .stl or .off INPUT", "100000");
   printOption("--config FILE.yaml",
               "parameters from a YAML file (config/default.yaml lists all)");
   printOption("--cut NAME", "inlier_test | stop_at_first_violation |", defaultOf("cut"));
@@ -161,9 +165,9 @@ printHelp(const char* program)
 }
 
 const std::set<std::string> kValueOptions = {
-  "-o",        "--json",     "--tree-out",       "--config",    "--cut",
-  "--epsilon", "--segments", "--k-graph",        "--k-normals", "--primitives",
-  "--threads", "--set",      "--dendrogram-out",
+  "-o",        "--json",     "--tree-out",       "--config",      "--cut",
+  "--epsilon", "--segments", "--k-graph",        "--k-normals",   "--primitives",
+  "--threads", "--set",      "--dendrogram-out", "--mesh-points",
 };
 const std::set<std::string> kSwitches = {
   "--ascii", "--estimate-normals", "--print-config", "-q", "--quiet", "-v", "--verbose", "-h",
@@ -402,6 +406,15 @@ main(int argc, char** argv)
       hps::lowerCaseExtension(dendrogram_output) != ".svg")
     return failure(kExitUsage,
                    "--dendrogram-out " + dendrogram_output + ": name it .png or .svg");
+  std::size_t mesh_points = 100000;
+  if (std::string text; parse_argument(argc, argv, "--mesh-points", text) >= 0) {
+    unsigned long long n = 0; // from_chars: digits only, no sign, no blanks
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), n);
+    if (error != std::errc() || end != text.data() + text.size() || n == 0 || n > 100000000ull)
+      return failure(kExitUsage,
+                     "--mesh-points " + text + ": a whole number from 1 to 100000000");
+    mesh_points = static_cast<std::size_t>(n);
+  }
   if (output.empty())
     return failure(kExitUsage, "missing -o OUTPUT.pcd");
   if (hps::lowerCaseExtension(output) != ".pcd")
@@ -431,7 +444,8 @@ main(int argc, char** argv)
   value("%s ", input.c_str());
   hps::LoadedCloud cloud;
   try {
-    cloud = hps::loadCloud(input);
+    cloud = hps::isMeshFile(input) ? hps::loadMeshAsCloud(input, mesh_points)
+                                   : hps::loadCloud(input);
   } catch (const hps::FileError& e) {
     print_info("[failed]\n");
     return failure(kExitInput, e.what());

@@ -10,6 +10,7 @@
 #include <pcl_hierarchical_seg/hierarchical_primitive_segmentation.h>
 #include <pcl_hierarchical_seg/io/cloud_io.h>
 #include <pcl_hierarchical_seg/io/config.h>
+#include <pcl_hierarchical_seg/io/mesh_io.h>
 #include <pcl_hierarchical_seg/io/segment_json.h>
 #include <pcl_hierarchical_seg/primitive_coefficients.h>
 
@@ -89,7 +90,8 @@ printHelp(const char* program)
              "cluster tree.\n\n");
   print_info("Syntax is: %s INPUT [options]\n", program);
   print_info(
-      "  INPUT is a .pcd, .ply or .xyz/.txt cloud (as for hps_segment), or hps_segment's\n"
+      "  INPUT is a .pcd, .ply or .xyz/.txt cloud (as for hps_segment), an .stl/.off mesh\n"
+      "  (100,000 points sampled, as hps_segment does by default), or hps_segment's\n"
       "  labelled PCD (label and rgb fields): its saved segments are shown, over a\n"
       "  recomputed tree. Options:\n");
   const auto option = [](const char* name, const char* what, const std::string& fallback) {
@@ -549,7 +551,9 @@ main(int argc, char** argv)
   print_value("%s ", input.c_str());
   hps::LoadedCloud cloud;
   try {
-    cloud = hps::loadCloud(input);
+    // A mesh: the 100,000 points hps_segment samples from it by default (the same seed).
+    cloud =
+        hps::isMeshFile(input) ? hps::loadMeshAsCloud(input, 100000) : hps::loadCloud(input);
   } catch (const std::exception& e) {
     print_info("[failed]\n");
     return failure(kExitInput, e.what()); // FileError: "FILE: problem"

@@ -5,8 +5,6 @@
 #include <pcl/io/vtk_lib_io.h>
 #include <pcl/point_types.h>
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 namespace hps {
@@ -40,6 +38,13 @@ readStl(const std::string& path)
 
 } // namespace
 
+bool
+isMeshFile(const std::string& path)
+{
+  const std::string ext = lowerCaseExtension(path);
+  return ext == ".stl" || ext == ".off";
+}
+
 TriangleMesh
 readTriangleMesh(const std::string& path)
 {
@@ -47,9 +52,7 @@ readTriangleMesh(const std::string& path)
   if (!std::filesystem::is_regular_file(path, ec))
     throw FileError(path,
                     std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = lowerCaseExtension(path);
   TriangleMesh mesh;
   if (ext == ".stl") {
     mesh = readStl(path);
@@ -68,6 +71,26 @@ readTriangleMesh(const std::string& path)
     throw FileError(path, std::string("the mesh cannot be sampled: ") + e.what());
   }
   return mesh;
+}
+
+LoadedCloud
+loadMeshAsCloud(const std::string& path, std::size_t count, std::uint64_t seed)
+{
+  if (count == 0)
+    throw FileError(path, "0 points to sample from the mesh");
+  const TriangleMesh mesh = readTriangleMesh(path);
+  const std::vector<Eigen::Vector3d> samples = sampleMeshSurface(mesh, count, seed);
+  LoadedCloud cloud;
+  cloud.points.reset(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud.points->reserve(samples.size());
+  for (const Eigen::Vector3d& p : samples)
+    cloud.points->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                          static_cast<float>(p.z())));
+  cloud.fields = { "x", "y", "z" };
+  cloud.format = lowerCaseExtension(path).substr(1) + " mesh, " + std::to_string(count) +
+                 " points sampled";
+  cloud.valid_points = samples.size();
+  return cloud;
 }
 
 } // namespace hps

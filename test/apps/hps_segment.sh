@@ -207,6 +207,28 @@ bad_input extension "$WORK/cloud.las" "unknown extension"
 bad_input nan "$WORK/nan.xyz" "finite"
 bad_input three "$WORK/three.xyz" "only 3 points"
 
+# --- a mesh input: an OFF cube sampled by area, six planes ------------------------------------
+printf 'OFF\n8 6 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n' >"$WORK/cube.off"
+if run_expect 0 mesh "$WORK/cube.off" -o "$WORK/cube.pcd" --json "$WORK/cube.json" --mesh-points 6000; then
+  python3 - "$WORK/cube.pcd" "$WORK/cube.json" <<'PY' || fail "the mesh's samples or segments are wrong"
+import json, sys
+header = open(sys.argv[1], "rb").read().split(b"DATA")[0].decode()
+points = int(header.split("POINTS")[1].split()[0])
+assert points == 6000, points
+d = json.load(open(sys.argv[2]))
+types = sorted(s["type"] for s in d["segments"])
+assert types == ["plane"] * 6, types
+sizes = [s["n_points"] for s in d["segments"]]
+assert sum(sizes) == 6000 and min(sizes) > 800, sizes  # 1,000 each by area
+for s in d["segments"]:
+    n = s["params"]["normal"]
+    assert max(abs(c) for c in n) > 0.9999, n  # the faces are axis-aligned
+PY
+fi
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$WORK/short.off"
+bad_input shortmesh "$WORK/short.off" "the file ends before vertex 3 of 3"
+bad_usage meshzero "--mesh-points 0: a whole number" "$WORK/cube.off" -o "$WORK/u.pcd" --mesh-points 0
+
 # --- bad arguments and configs: exit 1, one line ----------------------------------------------
 printf 'k_normals: 30\nk_grpah: 3\n' >"$WORK/typo.yaml"
 printf 'epsilon: lots\n' >"$WORK/badvalue.yaml"

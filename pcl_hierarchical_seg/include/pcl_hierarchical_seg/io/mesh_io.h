@@ -8,8 +8,10 @@
 /// fans. Every problem is one hps::FileError naming the file.
 
 #include <pcl_hierarchical_seg/core/mesh_sampling.h>
+#include <pcl_hierarchical_seg/io/cloud_io.h>
 #include <pcl_hierarchical_seg/io/file_error.h>
 
+#include <cstdint>
 #include <string>
 
 namespace hps {
@@ -18,5 +20,15 @@ namespace hps {
 /// requireSampleableMesh.
 TriangleMesh
 readTriangleMesh(const std::string& path);
+
+/// Whether the path names a mesh readTriangleMesh() reads (.stl or .off, any case).
+bool
+isMeshFile(const std::string& path);
+
+/// A mesh file as a cloud for the apps: `count` points sampled by area
+/// (sampleMeshSurface, the given seed), no normals; `format` is e.g. "stl mesh, 100000
+/// points sampled". Throws FileError as readTriangleMesh, and when `count` is 0.
+LoadedCloud
+loadMeshAsCloud(const std::string& path, std::size_t count, std::uint64_t seed = 1);
 
 } // namespace hps
