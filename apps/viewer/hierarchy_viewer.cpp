@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -172,8 +173,15 @@ HierarchyViewer::setInitialCamera()
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   const Eigen::Matrix3d& axes = solver.eigenvectors(); // ascending variance
-  const Eigen::Vector3d view =
-      (axes.col(0) + 0.7 * axes.col(1) + 0.5 * axes.col(2)).normalized();
+  Eigen::Vector3d view = (axes.col(0) + 0.7 * axes.col(1) + 0.5 * axes.col(2)).normalized();
+  // From the side most normals face: back faces are hidden, and a scan seen from one side
+  // (a depth camera's, oriented either way) would otherwise show nothing from half the
+  // directions an eigenvector's sign can give. A closed part faces both ways about equally.
+  std::ptrdiff_t facing = 0;
+  for (const Eigen::Vector3d& n : segmentation_.getPointGeometry().data.normals)
+    facing += n.dot(view) >= 0 ? 1 : -1;
+  if (facing < 0)
+    view = -view;
   const Eigen::Vector3d up = axes.col(1) - axes.col(1).dot(view) * view;
   const double distance = 2.0 * segmentation_.getFrame().scale;
   const Eigen::Vector3d eye = centroid + distance * view;

@@ -110,6 +110,35 @@ else
   fail "no screenshots written"
 fi
 
+# --- a scan seen from one side: the first view faces its normals, whichever way they point ---
+for side in up down; do
+  python3 - "$WORK/open_$side.pcd" "$side" <<'PY'
+import math, sys
+path, side = sys.argv[1], sys.argv[2]
+nz = 1.0 if side == "up" else -1.0
+pts = []
+for i in range(60):
+    for j in range(60):  # a gently curved open patch (z = 0.02 (x^2 + y^2)), normals one way
+        x, y = i - 29.5, j - 29.5
+        z = 0.002 * (x * x + y * y)
+        n = (-0.004 * x * nz, -0.004 * y * nz, nz)
+        l = math.sqrt(sum(c * c for c in n))
+        pts.append((x, y, z) + tuple(c / l for c in n))
+with open(path, "w") as f:
+    f.write("VERSION .7\nFIELDS x y z normal_x normal_y normal_z\nSIZE 4 4 4 4 4 4\n"
+            "TYPE F F F F F F\nCOUNT 1 1 1 1 1 1\nWIDTH %d\nHEIGHT 1\n"
+            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA ascii\n" % (len(pts), len(pts)))
+    for p in pts:
+        f.write(" ".join("%.6f" % c for c in p) + "\n")
+PY
+  if view 0 "open_$side" "$WORK/open_$side.pcd" --screenshot "open_$side.png" --no-text --size 640x512; then
+    stats "open_$side"
+    foreground=$(sed -n 's/^foreground //p' "$WORK/open_$side.stats")
+    [[ $foreground -ge $((640 * 512 / 10)) ]] ||
+      fail "open_$side.png: the one-sided patch is hidden ($foreground foreground pixels)"
+  fi
+done
+
 # --- the legend: every segment's colour in its text -----------------------------------------
 if view 0 legend "$WORK/plate.pcd" --screenshot legend.png --size 1024x800; then
   stats legend
