@@ -39,6 +39,23 @@ compareSplit(const PointData& data, const PointIndex* points, std::size_t count,
   if (!whole.ok())
     return c; // nothing fits the whole: its DL is infinite too, but then do not split
   c.whole = descriptionLength(whole.residual, all.size(), whole.type(), options);
+  // Neither part can cost less than its segment price and the parameters of the simplest
+  // enabled type (its residual is at least 0). A whole that costs no more than that floor
+  // cannot lose, so the parts need no fits: on a noise-free face, where the residuals are
+  // round-off, nearly every comparison ends here.
+  int fewest = parameterCount(PrimitiveType::Torus);
+  for (int t = kPrimitiveTypeCount - 1; t >= 0; --t)
+    if (options.fit.primitives & maskOf(static_cast<PrimitiveType>(t)))
+      fewest = parameterCount(static_cast<PrimitiveType>(t));
+  const auto floorOf = [&](std::size_t n) {
+    return 0.5 * (fewest + 1) * std::log(static_cast<double>(std::max<std::size_t>(n, 2))) +
+           options.segment_cost;
+  };
+  const double parts_floor = floorOf(first.size()) + floorOf(second.size());
+  if (c.whole <= parts_floor) {
+    c.parts = parts_floor;
+    return c;
+  }
   const PrimitiveFit a = fitSegment(base.withIndices(first.data(), first.size()), options.fit);
   const PrimitiveFit b =
       fitSegment(base.withIndices(second.data(), second.size()), options.fit);

@@ -36,7 +36,9 @@ descriptionLength(double residual, std::size_t count, PrimitiveType type,
 struct SplitComparison
 {
   double whole = 0; ///< DL of one primitive for all
-  double parts = 0; ///< DL of one primitive for each part
+  /// DL of one primitive for each part; or, when the whole costs no more than the parts
+  /// could at the least (their prices and parameters), that least, the parts not fitted.
+  double parts = 0;
   bool
   splitIsBetter() const
   {
