@@ -7,11 +7,14 @@
 // docs/REAL_DATA.md comes from here.
 //
 //   hps_eval_meshes [--data DIR] [--meshes fandisk.off,...] [--points N] [--seed S]
-//                   [--write-clouds DIR] [--csv FILE] [--set NAME=VALUE] [--verbose]
+//                   [--facet-normals] [--write-clouds DIR] [--csv FILE] [--set NAME=VALUE]
+//                   [--verbose]
 #include <pcl_hierarchical_seg/core/hierarchical_clustering.h>
 #include <pcl_hierarchical_seg/core/mesh_sampling.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/io/mesh_io.h>
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
@@ -37,22 +40,25 @@ struct Args
   std::string write_clouds;
   std::string csv;
   bool verbose = false;
+  bool facet_normals = false;
   hps::SegmentationParameters params;
 };
 
 void
 printHelp()
 {
-  std::printf("Usage: hps_eval_meshes [options]\n"
-              "  --data DIR          the meshes (default %s)\n"
-              "  --meshes A,B,...    only these files (default: every .off and .stl in DIR)\n"
-              "  --points N          points sampled from each mesh (default 30000)\n"
-              "  --seed S            the sampling's seed (default 1)\n"
-              "  --write-clouds DIR  also write each sampled cloud as DIR/<mesh>.xyz\n"
-              "  --csv FILE          one row per mesh\n"
-              "  --set NAME=VALUE    any parameter of config/default.yaml (repeatable)\n"
-              "  --verbose           each segment's type, size and RMS\n",
-              hps_bench::dataDir("cad_meshes").c_str());
+  std::printf(
+      "Usage: hps_eval_meshes [options]\n"
+      "  --data DIR          the meshes (default %s)\n"
+      "  --meshes A,B,...    only these files (default: every .off and .stl in DIR)\n"
+      "  --points N          points sampled from each mesh (default 30000)\n"
+      "  --seed S            the sampling's seed (default 1)\n"
+      "  --write-clouds DIR  also write each sampled cloud as DIR/<mesh>.xyz\n"
+      "  --csv FILE          one row per mesh\n"
+      "  --set NAME=VALUE    any parameter of config/default.yaml (repeatable)\n"
+      "  --facet-normals     give each point its triangle's normal (default: estimated)\n"
+      "  --verbose           each segment's type, size and RMS\n",
+      hps_bench::dataDir("cad_meshes").c_str());
 }
 
 std::string
@@ -87,6 +93,8 @@ parse(int argc, char** argv)
       hps_bench::applySetting(a.params, r.value());
     else if (r.is("--verbose"))
       a.verbose = true;
+    else if (r.is("--facet-normals"))
+      a.facet_normals = true;
     else if (r.is("--help") || r.is("-h")) {
       printHelp();
       std::exit(0);
@@ -143,8 +151,16 @@ main(int argc, char** argv)
     for (const std::string& name : args.meshes) {
       const std::string path = args.data + "/" + name;
       const hps::TriangleMesh mesh = hps::readTriangleMesh(path);
+      std::vector<std::uint32_t> triangle_of;
       const std::vector<Eigen::Vector3d> points =
-          hps::sampleMeshSurface(mesh, args.points, args.seed);
+          hps::sampleMeshSurface(mesh, args.points, args.seed, &triangle_of);
+      std::vector<Eigen::Vector3d> facet_normals; // the winding's side
+      for (const std::uint32_t t : triangle_of) {
+        const Eigen::Vector3i& tri = mesh.triangles[t];
+        facet_normals.push_back((mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
+                                    .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]])
+                                    .normalized());
+      }
       if (!args.write_clouds.empty()) {
         std::ofstream out(args.write_clouds + "/" +
                           std::filesystem::path(name).stem().string() + ".xyz");
@@ -155,7 +171,8 @@ main(int argc, char** argv)
           throw std::runtime_error("cannot write the cloud of " + name);
       }
       const auto t0 = std::chrono::steady_clock::now();
-      const hps::PipelineResult r = hps::runSegmentationPipeline(points, args.params);
+      const hps::PipelineResult r = hps::runSegmentationPipeline(
+          points, args.params, args.facet_normals ? &facet_normals : nullptr);
       const double sec =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const hps::Segmentation& seg = r.segmentation;
