@@ -18,6 +18,26 @@ readStl(const std::string& path)
   // VTK's reader prints its own errors and returns no points on a bad file.
   if (pcl::io::loadPolygonFileSTL(path, polygons) <= 0 || polygons.polygons.empty())
     throw FileError(path, "not a readable STL mesh (no triangles)");
+  try {
+    return toTriangleMesh(polygons);
+  } catch (const std::invalid_argument& e) {
+    throw FileError(path, e.what());
+  }
+}
+
+} // namespace
+
+TriangleMesh
+toTriangleMesh(const pcl::PolygonMesh& polygons)
+{
+  const auto has = [&](const char* name) {
+    for (const pcl::PCLPointField& f : polygons.cloud.fields)
+      if (f.name == name)
+        return true;
+    return false;
+  };
+  if (!has("x") || !has("y") || !has("z"))
+    throw std::invalid_argument("the mesh's cloud has no x y z fields");
   pcl::PointCloud<pcl::PointXYZ> vertices;
   pcl::fromPCLPointCloud2(polygons.cloud, vertices);
   TriangleMesh mesh;
@@ -27,7 +47,7 @@ readStl(const std::string& path)
   for (const pcl::Vertices& polygon : polygons.polygons) {
     for (const std::uint32_t v : polygon.vertices)
       if (v >= mesh.vertices.size())
-        throw FileError(path, "a polygon's vertex index is out of range");
+        throw std::invalid_argument("a polygon's vertex index is out of range");
     for (std::size_t c = 1; c + 1 < polygon.vertices.size(); ++c)
       mesh.triangles.emplace_back(static_cast<int>(polygon.vertices[0]),
                                   static_cast<int>(polygon.vertices[c]),
@@ -35,8 +55,6 @@ readStl(const std::string& path)
   }
   return mesh;
 }
-
-} // namespace
 
 bool
 isMeshFile(const std::string& path)

@@ -3,6 +3,9 @@
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/io/mesh_io.h>
 
+#include <pcl/conversions.h>
+#include <pcl/point_types.h>
+
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -155,4 +158,32 @@ TEST(CadMeshes, TheTessellatedCylinderIsOneCylinder)
   mean /= static_cast<double>(mesh.vertices.size());
   EXPECT_NEAR(c.radius, mean, 0.01 * mean);
   EXPECT_LT(c.radius, mean);
+}
+
+// A PCL mesh built in a program (as pcl::io::loadPolygonFile gives it): a unit square as one
+// quad, split into two triangles; bad meshes are refused.
+TEST(MeshIo, PolygonMeshToTriangles)
+{
+  pcl::PointCloud<pcl::PointXYZ> corners;
+  for (const auto& [x, y] : { std::pair{ 0.f, 0.f }, { 1.f, 0.f }, { 1.f, 1.f }, { 0.f, 1.f } })
+    corners.push_back(pcl::PointXYZ(x, y, 0));
+  pcl::PolygonMesh polygons;
+  pcl::toPCLPointCloud2(corners, polygons.cloud);
+  pcl::Vertices quad;
+  quad.vertices = { 0, 1, 2, 3 };
+  polygons.polygons.push_back(quad);
+  const hps::TriangleMesh mesh = hps::toTriangleMesh(polygons);
+  ASSERT_EQ(mesh.triangles.size(), 2u);
+  EXPECT_NEAR(surfaceArea(mesh), 1.0, 1e-12);
+  const auto points = hps::sampleMeshSurface(mesh, 500, 1);
+  for (const Eigen::Vector3d& p : points)
+    ASSERT_TRUE(p.x() >= 0 && p.x() <= 1 && p.y() >= 0 && p.y() <= 1 && p.z() == 0);
+
+  polygons.polygons[0].vertices = { 0, 1, 4 };
+  EXPECT_THROW(hps::toTriangleMesh(polygons), std::invalid_argument);
+  pcl::PolygonMesh no_xyz;
+  pcl::PointCloud<pcl::Intensity> intensities;
+  intensities.push_back(pcl::Intensity());
+  pcl::toPCLPointCloud2(intensities, no_xyz.cloud);
+  EXPECT_THROW(hps::toTriangleMesh(no_xyz), std::invalid_argument);
 }

@@ -11,6 +11,8 @@
 #include <pcl_hierarchical_seg/io/cloud_io.h>
 #include <pcl_hierarchical_seg/io/file_error.h>
 
+#include <pcl/PolygonMesh.h>
+
 #include <cstdint>
 #include <string>
 
@@ -20,6 +22,13 @@ namespace hps {
 /// requireSampleableMesh.
 TriangleMesh
 readTriangleMesh(const std::string& path);
+
+/// A PCL mesh (e.g. from pcl::io::loadPolygonFile) as the core's triangles: its cloud's
+/// x y z, its polygons split into fans. Throws std::invalid_argument when the cloud has no
+/// x y z or a polygon's index is out of range. With sampleMeshSurface this is what PCL's
+/// pcl_mesh_sampling tool does, inside a program.
+TriangleMesh
+toTriangleMesh(const pcl::PolygonMesh& polygons);
 
 /// Whether the path names a mesh readTriangleMesh() reads (.stl or .off, any case).
 bool
