@@ -15,6 +15,21 @@ namespace {
 PrimitiveFit
 fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
 {
+  // Residuals below round-off must not decide the type: floor them at a tiny fraction of
+  // the segment's own size whatever the caller's floor.
+  PrimitiveSelectionOptions selection = options.selection;
+  selection.residual_floor = std::max(selection.residual_floor, 1e-7 * rmsExtent(points));
+  // A plane within the floor is the choice whatever the other types fit (a richer type must
+  // lower the floored residual by a factor, selectPrimitive): the curved fits and their
+  // polish are skipped. On a noise-free cloud that is every planar node and segment.
+  if ((options.primitives & maskOf(PrimitiveType::Plane)) &&
+      selection.max_residual_ratio <= 1) {
+    const PrimitiveFit flat = fitWithResidual(PrimitiveType::Plane, points);
+    const double floor2 =
+        selection.residual_floor * selection.residual_floor * weightSum(points);
+    if (flat.ok() && flat.residual <= floor2)
+      return flat;
+  }
   PrimitiveFits fits;
   fitAllPrimitives(points, options.primitives, fits);
   addTorusFromCylinder(points, options.primitives, fits);
@@ -31,10 +46,6 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
       if (f.ok())
         f.residual = refineGeometrically(f.primitive, points, quick);
   }
-  // Residuals below round-off must not decide the type: floor them at a tiny fraction of
-  // the segment's own size whatever the caller's floor.
-  PrimitiveSelectionOptions selection = options.selection;
-  selection.residual_floor = std::max(selection.residual_floor, 1e-7 * rmsExtent(points));
   const int chosen = selectPrimitive(fits, weightSum(points), points.size, selection);
   if (chosen < 0)
     return PrimitiveFit{};
