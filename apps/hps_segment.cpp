@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -406,14 +405,13 @@ main(int argc, char** argv)
       hps::lowerCaseExtension(dendrogram_output) != ".svg")
     return failure(kExitUsage,
                    "--dendrogram-out " + dendrogram_output + ": name it .png or .svg");
-  std::size_t mesh_points = 100000;
+  std::size_t mesh_points = hps::kDefaultMeshPoints;
   if (std::string text; parse_argument(argc, argv, "--mesh-points", text) >= 0) {
-    unsigned long long n = 0; // from_chars: digits only, no sign, no blanks
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), n);
-    if (error != std::errc() || end != text.data() + text.size() || n == 0 || n > 100000000ull)
-      return failure(kExitUsage,
-                     "--mesh-points " + text + ": a whole number from 1 to 100000000");
-    mesh_points = static_cast<std::size_t>(n);
+    try {
+      mesh_points = hps::meshPointsFromText(text);
+    } catch (const std::invalid_argument& e) {
+      return failure(kExitUsage, std::string("--mesh-points: ") + e.what());
+    }
   }
   if (output.empty())
     return failure(kExitUsage, "missing -o OUTPUT.pcd");

@@ -7,13 +7,14 @@
 input:
   source: directory          # directory | stdin (PCD clouds one after another)
   directory: scans           # the watched directory; processing/, done/, failed/ go inside it
-  patterns: ["*.pcd", "*.ply", "*.xyz", "*.txt"]  # file names taken (case-insensitive); hidden files never
+  patterns: ["*.pcd", "*.ply", "*.xyz", "*.txt", "*.stl", "*.off"]  # file names taken (case-insensitive); hidden files never
   watch: auto                # auto (inotify, else polling) | inotify | poll
   poll_interval: 0.5         # seconds between directory scans
   settle_time: 1.0           # seconds a file must stay unchanged (size, mtime) to count as complete;
                              # a file renamed into the directory is complete at once (inotify)
   stdin_name: stdin          # source stdin: the clouds are named stdin_000001, stdin_000002, ...
   estimate_normals: false    # ignore the normals the files carry and estimate them
+  mesh_points: 100000        # points sampled (uniformly by area) from an .stl or .off mesh
 
 output:
   directory: segmented       # created if missing; must not be the input directory

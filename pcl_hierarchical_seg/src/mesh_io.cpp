@@ -5,6 +5,7 @@
 #include <pcl/io/vtk_lib_io.h>
 #include <pcl/point_types.h>
 
+#include <charconv>
 #include <filesystem>
 
 namespace hps {
@@ -54,6 +55,17 @@ toTriangleMesh(const pcl::PolygonMesh& polygons)
                                   static_cast<int>(polygon.vertices[c + 1]));
   }
   return mesh;
+}
+
+std::size_t
+meshPointsFromText(const std::string& text)
+{
+  unsigned long long n = 0; // from_chars: digits only, no sign, no blanks
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (error != std::errc() || end != text.data() + text.size() || n == 0 || n > 100000000ull)
+    throw std::invalid_argument("must be a whole number from 1 to 100000000, not '" + text +
+                                "'");
+  return static_cast<std::size_t>(n);
 }
 
 bool

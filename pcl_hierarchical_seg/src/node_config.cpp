@@ -1,4 +1,5 @@
 #include <pcl_hierarchical_seg/io/config.h>
+#include <pcl_hierarchical_seg/io/mesh_io.h>
 #include <pcl_hierarchical_seg/node/node_config.h>
 
 #include <yaml-cpp/yaml.h>
@@ -121,6 +122,10 @@ inputKeys()
     { "stdin_name", [](NodeConfig& c, const YAML::Node& v) { c.stdin_name = namePartOf(v); } },
     { "estimate_normals",
       [](NodeConfig& c, const YAML::Node& v) { c.estimate_normals = boolOf(v); } },
+    { "mesh_points",
+      [](NodeConfig& c, const YAML::Node& v) {
+        c.mesh_points = meshPointsFromText(scalarOf(v));
+      } },
   };
   return keys;
 }
@@ -360,6 +365,7 @@ nodeConfigToYaml(const NodeConfig& config)
       << "  settle_time: " << number(config.settle_time) << "\n"
       << "  stdin_name: " << quoted(config.stdin_name) << "\n"
       << "  estimate_normals: " << boolText(config.estimate_normals) << "\n"
+      << "  mesh_points: " << config.mesh_points << "\n"
       << "output:\n"
       << "  directory: " << quoted(config.output_directory) << "\n"
       << "  labelled_cloud: " << boolText(config.labelled_cloud) << "\n"

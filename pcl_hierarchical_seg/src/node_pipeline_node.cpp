@@ -1,4 +1,5 @@
 #include <pcl_hierarchical_seg/io/cloud_io.h>
+#include <pcl_hierarchical_seg/io/mesh_io.h>
 #include <pcl_hierarchical_seg/node/directory_watcher.h>
 #include <pcl_hierarchical_seg/node/input_queue.h>
 #include <pcl_hierarchical_seg/node/job_directories.h>
@@ -226,7 +227,8 @@ processJob(Context& context, const Job& job, const Disposal& disposal)
   context.debugDelay();
   LoadedCloud cloud;
   try {
-    cloud = loadCloud(job.load_path);
+    cloud = isMeshFile(job.load_path) ? loadMeshAsCloud(job.load_path, config.mesh_points)
+                                      : loadCloud(job.load_path);
   } catch (const FileError& e) {
     recordFailure(context, job, record, JobStage::Input, job.input + ": " + e.problem(),
                   disposal);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Command-line test of hps_node: a directory of good clouds (generated boxes, one as ASCII XYZ)
-# and bad files (empty, truncated, NaN-only, 3 points, wrong fields, unreadable) processed with
+# Command-line test of hps_node: a directory of good clouds (generated boxes, one as ASCII XYZ,
+# and a cube as an OFF mesh, sampled) and bad files (empty, truncated, NaN-only, 3 points,
+# wrong fields, unreadable, a truncated mesh) processed with
 # --once: every good file has valid outputs (PCD header, JSON parsed with python3) and moves
 # to done/, every bad one moves to failed/ with its reason, one JSON line per input on stdout
 # and nothing else there, exit 0. Also: the command line over the config file, --print-config,
@@ -46,14 +47,17 @@ with open(sys.argv[2], 'w') as out:
     for i in range(n):
         out.write('%.6f %.6f %.6f\n' % struct.unpack_from('<fff', data, end + i * step + sum(sizes[:x])))
 EOF
+# The fourth: a cube as an OFF mesh, sampled (input.mesh_points below: 6,000 points).
+printf 'OFF\n8 6 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n' >"$IN/cube.off"
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$IN/short_mesh.off"
 : >"$IN/empty.pcd"
 head -c 20000 "$WORK/gen/box1.pcd" >"$IN/truncated.pcd"
 printf 'VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\nnan nan nan\nnan nan nan\nnan nan nan\n' >"$IN/nan_only.pcd"
 printf '0 0 0\n1 0 0\n0 1 0\n' >"$IN/three.xyz"
 printf 'VERSION .7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n' >"$IN/wrong_fields.pcd"
 ln -s "$WORK/nowhere.pcd" "$IN/unreadable.pcd" # dangling: unreadable even for root
-GOOD="box1 box2 box_text"
-BAD="empty truncated nan_only three wrong_fields unreadable"
+GOOD="box1 box2 box_text cube"
+BAD="empty truncated nan_only three wrong_fields unreadable short_mesh"
 if [[ $(id -u) -ne 0 ]]; then # permissions do not stop root
   cp "$WORK/gen/box1.pcd" "$IN/no_permission.pcd"
   chmod 000 "$IN/no_permission.pcd"
@@ -68,6 +72,7 @@ input:
   directory: $WORK/not_this_one
   poll_interval: 0.1
   settle_time: 0
+  mesh_points: 6000
 output:
   directory: $WORK/nor_this_one
   tree_json: true
@@ -100,7 +105,7 @@ if names != sorted(good + bad):
     problems.append('one record per input expected, got %s' % names)
 reasons = {'empty': 'empty', 'truncated': 'truncated', 'nan_only': 'finite',
            'three': 'only 3 points', 'wrong_fields': 'x', 'unreadable': 'no such file',
-           'no_permission': 'cannot'}
+           'no_permission': 'cannot', 'short_mesh': 'ends before vertex 3 of 3'}
 by_name = {r['name']: r for r in records}
 
 def pcd_header(path):

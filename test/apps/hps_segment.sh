@@ -227,7 +227,7 @@ PY
 fi
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$WORK/short.off"
 bad_input shortmesh "$WORK/short.off" "the file ends before vertex 3 of 3"
-bad_usage meshzero "--mesh-points 0: a whole number" "$WORK/cube.off" -o "$WORK/u.pcd" --mesh-points 0
+bad_usage meshzero "--mesh-points: must be a whole number from 1 to 100000000, not '0'" "$WORK/cube.off" -o "$WORK/u.pcd" --mesh-points 0
 
 # --- bad arguments and configs: exit 1, one line ----------------------------------------------
 printf 'k_normals: 30\nk_grpah: 3\n' >"$WORK/typo.yaml"

@@ -1,4 +1,5 @@
 #include <pcl_hierarchical_seg/io/config.h>
+#include <pcl_hierarchical_seg/io/mesh_io.h>
 #include <pcl_hierarchical_seg/node/node_config.h>
 
 #include <gtest/gtest.h>
@@ -36,7 +37,8 @@ sameConfig(const NodeConfig& a, const NodeConfig& b)
   return a.source == b.source && a.input_directory == b.input_directory &&
          a.patterns == b.patterns && a.watch == b.watch && a.poll_interval == b.poll_interval &&
          a.settle_time == b.settle_time && a.stdin_name == b.stdin_name &&
-         a.estimate_normals == b.estimate_normals && a.output_directory == b.output_directory &&
+         a.estimate_normals == b.estimate_normals && a.mesh_points == b.mesh_points &&
+         a.output_directory == b.output_directory &&
          a.labelled_cloud == b.labelled_cloud && a.segments_json == b.segments_json &&
          a.tree_json == b.tree_json && a.binary == b.binary &&
          hps::listParameters(a.segmentation) == hps::listParameters(b.segmentation);
@@ -63,6 +65,7 @@ TEST(NodeConfig, EveryKey)
   settle_time: 0
   stdin_name: cam
   estimate_normals: true
+  mesh_points: 20000
 output:
   directory: out dir
   labelled_cloud: false
@@ -83,6 +86,7 @@ segmentation:
   EXPECT_EQ(c.settle_time, 0);
   EXPECT_EQ(c.stdin_name, "cam");
   EXPECT_TRUE(c.estimate_normals);
+  EXPECT_EQ(c.mesh_points, 20000u);
   EXPECT_EQ(c.output_directory, "out dir");
   EXPECT_FALSE(c.labelled_cloud);
   EXPECT_TRUE(c.segments_json);
@@ -116,6 +120,10 @@ TEST(NodeConfig, TheBundledFileParses)
   defaults.output_directory = c.output_directory;
   EXPECT_TRUE(sameConfig(c, defaults));
   EXPECT_NO_THROW(checkNodeConfig(c));
+  // The apps' mesh default, and meshes among the default patterns.
+  EXPECT_EQ(defaults.mesh_points, hps::kDefaultMeshPoints);
+  EXPECT_EQ(defaults.patterns,
+            (std::vector<std::string>{ "*.pcd", "*.ply", "*.xyz", "*.txt", "*.stl", "*.off" }));
 }
 
 TEST(NodeConfig, YamlRoundTrip)
@@ -127,6 +135,7 @@ TEST(NodeConfig, YamlRoundTrip)
   c.watch = WatchMode::Inotify;
   c.poll_interval = 0.1;
   c.settle_time = 2.5;
+  c.mesh_points = 777;
   c.output_directory = "out";
   c.tree_json = true;
   c.binary = false;
@@ -155,6 +164,9 @@ TEST(NodeConfig, ErrorsNameTheLineAndTheKey)
   expectConfigError("input:\n  patterns: []\n", { "list of file name patterns" });
   expectConfigError("input:\n  patterns: [\"sub/*.pcd\"]\n", { "without '/'" });
   expectConfigError("input:\n  stdin_name: \"\"\n", { "'input.stdin_name'" });
+  expectConfigError("input:\n  mesh_points: 0\n",
+                    { "line 2", "'input.mesh_points'", "from 1 to 100000000, not '0'" });
+  expectConfigError("input:\n  mesh_points: -5\n", { "line 2", "whole number" });
   expectConfigError("input:\n  directory:\n", { "line 2", "has no value" });
   expectConfigError("input:\n  directory: [a, b]\n", { "single value" });
   expectConfigError("input: 3\n", { "'input' must be a map" });

@@ -30,6 +30,14 @@ readTriangleMesh(const std::string& path);
 TriangleMesh
 toTriangleMesh(const pcl::PolygonMesh& polygons);
 
+/// Points sampled from a mesh when nobody says how many (hps_segment, hps_viewer, hps_node).
+constexpr std::size_t kDefaultMeshPoints = 100000;
+
+/// A count of points to sample as typed ("--mesh-points 20000", `mesh_points: 20000`): digits
+/// only, 1 to 100,000,000. Throws std::invalid_argument saying so.
+std::size_t
+meshPointsFromText(const std::string& text);
+
 /// Whether the path names a mesh readTriangleMesh() reads (.stl or .off, any case).
 bool
 isMeshFile(const std::string& path);

@@ -58,12 +58,14 @@ struct NodeConfig
   InputSource source = InputSource::Directory;
   std::string input_directory;
   /// Shell patterns (fnmatch) of the file names taken, matched case-insensitively.
-  std::vector<std::string> patterns = { "*.pcd", "*.ply", "*.xyz", "*.txt" };
+  std::vector<std::string> patterns = { "*.pcd", "*.ply", "*.xyz", "*.txt", "*.stl", "*.off" };
   WatchMode watch = WatchMode::Auto;
   double poll_interval = 0.5; ///< seconds, > 0
   double settle_time = 1.0;   ///< seconds, >= 0
   std::string stdin_name = "stdin";
   bool estimate_normals = false;
+  /// Points sampled from an .stl or .off input (io/mesh_io.h), 1 to 100,000,000.
+  std::size_t mesh_points = 100000;
 
   std::string output_directory;
   bool labelled_cloud = true;
