@@ -325,3 +325,39 @@ TEST(HierarchicalClustering, RejectsBadInput)
   EXPECT_EQ(t.nodeCount(), 1u);
   EXPECT_EQ(t.root(), 0u);
 }
+
+// The fast default's cost floor: a union that a plane fits within cost_floor_rms costs 0 and
+// is a plane, its curved fits skipped, even where a cylinder would fit it closer still (a few
+// points of a noise-free cylinder). Above the floor the types are fitted as before: the root
+// of the patch is a cylinder.
+TEST(HierarchicalClustering, UnionsAPlaneFitsWithinTheFloorArePlanes)
+{
+  std::mt19937_64 rng(17);
+  Pose pose;
+  const Sample s = sampleCylinder(pose, 0.4, 1.0, kPi, 900, rng); // noise-free
+  const hps::NeighbourGraph graph = graphOf(s.data, 8);
+  hps::ClusteringOptions options; // sampled fits, lazy keys
+  options.cost_floor_rms = 2e-3;
+  options.normal_weight = 0;
+  const hps::ClusterTree tree = hps::buildClusterTree(s.data, graph, options);
+  std::size_t floored = 0, curved_above = 0;
+  for (hps::NodeId n = static_cast<hps::NodeId>(s.data.size()); n < tree.nodeCount(); ++n) {
+    if (!tree.hasPrimitive(n))
+      continue;
+    const hps::PointSpan pts = tree.points(n);
+    const hps::PointSubset subset = hps::PointSubset::of(s.data, pts.begin(), pts.size());
+    const hps::PrimitiveFit plane = hps::fitWithResidual(hps::PrimitiveType::Plane, subset);
+    const double floor2 = options.cost_floor_rms * options.cost_floor_rms * pts.size();
+    if (plane.ok() && plane.residual <= 0.5 * floor2) {
+      ++floored;
+      EXPECT_EQ(tree.mergeCost(n), 0.0);
+      EXPECT_EQ(tree.type(n), hps::PrimitiveType::Plane) << pts.size() << " points";
+    } else if (plane.ok() && plane.residual > floor2 &&
+               tree.type(n) != hps::PrimitiveType::Plane) {
+      ++curved_above; // fitted: a cylinder explains what the plane does not
+    }
+  }
+  EXPECT_GT(floored, 100u);     // many small nodes below the floor
+  EXPECT_GT(curved_above, 10u); // and curved ones above it (at cost 0 too: noise-free)
+  EXPECT_EQ(tree.type(tree.root()), hps::PrimitiveType::Cylinder);
+}

@@ -414,6 +414,10 @@ private:
     if (sampled_ && (types & maskOf(PrimitiveType::Plane))) {
       plane_cost = momentsOf(a).merged(momentsOf(b)).planeResidual(options_.normal_weight);
       types &= static_cast<PrimitiveMask>(~maskOf(PrimitiveType::Plane));
+      // Within the floor the union costs 0 whatever the curved types fit: they are not
+      // fitted, and the plane stands as its type (a tie at cost 0 goes to the plane).
+      if (plane_cost <= floor2_ * union_weight)
+        types = 0;
     }
     int best = -1;
     double best_cost = 0;

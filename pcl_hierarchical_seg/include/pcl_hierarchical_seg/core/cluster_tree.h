@@ -129,7 +129,8 @@ public:
   /// Whether the node's lowest-residual primitive is known (inner nodes with >= 3 points).
   bool
   hasPrimitive(NodeId node) const;
-  /// The node's lowest-residual primitive and its type (requires hasPrimitive()).
+  /// The node's lowest-residual primitive and its type (requires hasPrimitive()); with the
+  /// fast default's sampled fits, a node a plane fits within the cost floor is a plane.
   const Primitive&
   primitive(NodeId node) const;
   PrimitiveType
