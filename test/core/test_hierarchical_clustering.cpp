@@ -328,8 +328,8 @@ TEST(HierarchicalClustering, RejectsBadInput)
 
 // The fast default's cost floor: a union that a plane fits within cost_floor_rms costs 0 and
 // is a plane, its curved fits skipped, even where a cylinder would fit it closer still (a few
-// points of a noise-free cylinder). Above the floor the types are fitted as before: the root
-// of the patch is a cylinder.
+// points of a noise-free cylinder); one the plane misses takes the simplest curved type within
+// the floor, the richer ones not fitted. The root of the patch is a cylinder.
 TEST(HierarchicalClustering, UnionsAPlaneFitsWithinTheFloorArePlanes)
 {
   std::mt19937_64 rng(17);
@@ -355,6 +355,19 @@ TEST(HierarchicalClustering, UnionsAPlaneFitsWithinTheFloorArePlanes)
     } else if (plane.ok() && plane.residual > floor2 &&
                tree.type(n) != hps::PrimitiveType::Plane) {
       ++curved_above; // fitted: a cylinder explains what the plane does not
+      // The simplest type within the floor, not the lowest of round-off residuals. (Unions of
+      // up to sample_size points are fitted on all of them: the same fits here.)
+      if (pts.size() <= options.sample_size) {
+        int simplest = -1;
+        for (int t = 1; t < hps::kPrimitiveTypeCount && simplest < 0; ++t) {
+          const hps::PrimitiveFit f =
+              hps::fitWithResidual(static_cast<hps::PrimitiveType>(t), subset);
+          if (f.ok() && f.residual <= floor2)
+            simplest = t;
+        }
+        if (simplest >= 0)
+          EXPECT_EQ(static_cast<int>(tree.type(n)), simplest) << pts.size() << " points";
+      }
     }
   }
   EXPECT_GT(floored, 100u);     // many small nodes below the floor

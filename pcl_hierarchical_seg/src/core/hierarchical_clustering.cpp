@@ -434,12 +434,18 @@ private:
       const double weight_scale = buffer.size() < count_[a] + count_[b]
                                       ? union_weight / weightSum(subset)
                                       : 1.0; // a sample stands for the union
-      PrimitiveFits fits;
-      fitAllPrimitives(subset, types, fits);
-      if (options_.normal_weight > 0)
-        for (PrimitiveFit& f : fits)
-          if (f.ok())
-            f.residual += options_.normal_weight * weightedNormalResidual(f.primitive, subset);
+      PrimitiveFits fits;                    // types not fitted stay Degenerate
+      for (int t = 0; t < kPrimitiveTypeCount; ++t) {
+        if (!(types & maskOf(static_cast<PrimitiveType>(t))))
+          continue;
+        PrimitiveFit& f = fits[t] = fitWithResidual(static_cast<PrimitiveType>(t), subset);
+        if (f.ok() && options_.normal_weight > 0)
+          f.residual += options_.normal_weight * weightedNormalResidual(f.primitive, subset);
+        // Within the floor the union costs 0 whatever the richer types fit: as for the plane
+        // above, they are not fitted and the simplest type within the floor stands.
+        if (f.ok() && f.residual * weight_scale <= floor2_ * union_weight)
+          break;
+      }
       best = lowestResidual(fits);
       best_cost = best >= 0 ? fits[best].residual * weight_scale : 0;
     }

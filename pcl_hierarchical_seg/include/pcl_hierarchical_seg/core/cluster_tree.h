@@ -130,7 +130,8 @@ public:
   bool
   hasPrimitive(NodeId node) const;
   /// The node's lowest-residual primitive and its type (requires hasPrimitive()); with the
-  /// fast default's sampled fits, a node a plane fits within the cost floor is a plane.
+  /// fast default's sampled fits, a node some type fits within the cost floor has the
+  /// simplest such type.
   const Primitive&
   primitive(NodeId node) const;
   PrimitiveType
