@@ -365,8 +365,9 @@ TEST(HierarchicalClustering, UnionsAPlaneFitsWithinTheFloorArePlanes)
           if (f.ok() && f.residual <= floor2)
             simplest = t;
         }
-        if (simplest >= 0)
+        if (simplest >= 0) {
           EXPECT_EQ(static_cast<int>(tree.type(n)), simplest) << pts.size() << " points";
+        }
       }
     }
   }
