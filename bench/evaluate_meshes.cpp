@@ -156,6 +156,8 @@ main(int argc, char** argv)
           hps::sampleMeshSurface(mesh, args.points, args.seed, &triangle_of);
       std::vector<Eigen::Vector3d> facet_normals; // the winding's side
       for (const std::uint32_t t : triangle_of) {
+        if (!args.facet_normals)
+          break; // only when asked for
         const Eigen::Vector3i& tri = mesh.triangles[t];
         facet_normals.push_back((mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
                                     .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]])

@@ -49,10 +49,7 @@ toTriangleMesh(const pcl::PolygonMesh& polygons)
     for (const std::uint32_t v : polygon.vertices)
       if (v >= mesh.vertices.size())
         throw std::invalid_argument("a polygon's vertex index is out of range");
-    for (std::size_t c = 1; c + 1 < polygon.vertices.size(); ++c)
-      mesh.triangles.emplace_back(static_cast<int>(polygon.vertices[0]),
-                                  static_cast<int>(polygon.vertices[c]),
-                                  static_cast<int>(polygon.vertices[c + 1]));
+    appendPolygonFan(std::vector<int>(polygon.vertices.begin(), polygon.vertices.end()), mesh);
   }
   return mesh;
 }

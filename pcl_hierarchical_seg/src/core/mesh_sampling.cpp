@@ -99,6 +99,13 @@ triangleArea(const TriangleMesh& mesh, const Eigen::Vector3i& t)
 
 } // namespace
 
+void
+appendPolygonFan(const std::vector<int>& corners, TriangleMesh& mesh)
+{
+  for (std::size_t c = 1; c + 1 < corners.size(); ++c)
+    mesh.triangles.emplace_back(corners[0], corners[c], corners[c + 1]);
+}
+
 TriangleMesh
 readOffMesh(const std::string& path)
 {
@@ -143,39 +150,49 @@ readOffMesh(const std::string& path)
                    std::to_string(vertex_count) + " vertices)");
       corner[c] = static_cast<int>(index);
     }
-    for (std::size_t c = 1; c + 1 < n; ++c) // a fan from the first corner
-      mesh.triangles.emplace_back(corner[0], corner[c], corner[c + 1]);
+    appendPolygonFan(corner, mesh);
   }
   return mesh;
 }
 
-void
-requireSampleableMesh(const TriangleMesh& mesh)
+namespace {
+
+/// The running sums of the triangles' areas, after the checks requireSampleableMesh names.
+std::vector<double>
+cumulativeAreas(const TriangleMesh& mesh)
 {
-  double area = 0;
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    for (int c = 0; c < 3; ++c)
-      if (t[c] < 0 || static_cast<std::size_t>(t[c]) >= mesh.vertices.size())
-        throw std::invalid_argument("sampleMeshSurface: a triangle's vertex index is out of "
-                                    "range");
-    area += triangleArea(mesh, t);
-  }
   for (const Eigen::Vector3d& v : mesh.vertices)
     if (!v.allFinite())
       throw std::invalid_argument("sampleMeshSurface: a vertex is not finite");
-  if (!(area > 0) || !std::isfinite(area))
+  std::vector<double> cumulative(mesh.triangles.size());
+  double total = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int c = 0; c < 3; ++c)
+      if (mesh.triangles[t][c] < 0 ||
+          static_cast<std::size_t>(mesh.triangles[t][c]) >= mesh.vertices.size())
+        throw std::invalid_argument(
+            "sampleMeshSurface: a triangle's vertex index is out of range");
+    cumulative[t] = total += triangleArea(mesh, mesh.triangles[t]);
+  }
+  if (!(total > 0) || !std::isfinite(total))
     throw std::invalid_argument("sampleMeshSurface: the mesh has no area to sample");
+  return cumulative;
+}
+
+} // namespace
+
+void
+requireSampleableMesh(const TriangleMesh& mesh)
+{
+  cumulativeAreas(mesh);
 }
 
 std::vector<Eigen::Vector3d>
 sampleMeshSurface(const TriangleMesh& mesh, std::size_t count, std::uint64_t seed,
                   std::vector<std::uint32_t>* triangle_of)
 {
-  requireSampleableMesh(mesh);
-  std::vector<double> cumulative(mesh.triangles.size());
-  double total = 0;
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    cumulative[t] = total += triangleArea(mesh, mesh.triangles[t]);
+  const std::vector<double> cumulative = cumulativeAreas(mesh); // checked once, summed once
+  const double total = cumulative.back();
   std::mt19937_64 rng(seed);
   std::vector<Eigen::Vector3d> points;
   points.reserve(count);

@@ -23,6 +23,11 @@ struct TriangleMesh
   std::vector<Eigen::Vector3i> triangles; ///< vertex indices, counter-clockwise
 };
 
+/// Appends the polygon with these vertex indices as a fan of triangles from its first corner
+/// (the polygons of OFF files and of pcl::PolygonMesh; fewer than three corners add none).
+void
+appendPolygonFan(const std::vector<int>& corners, TriangleMesh& mesh);
+
 /// Reads an ASCII OFF file (`OFF`, the counts `V F E`, V vertex lines, F polygon lines
 /// `n i_1 ... i_n`; `#` comments and blank lines skipped). Polygons of more than three
 /// vertices are split into a fan of triangles. Throws DatasetFormatError (dataset_readers.h)
