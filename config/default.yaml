@@ -46,6 +46,7 @@ min_segment_points: 20         # smaller segments dissolve into their neighbours
 refine: true                   # run Algorithm 2 on the cut segments
 refinement_rounds: 4           # rounds of Algorithm 2 at most
 refinement_margin: 1           # Algorithm 2: a point moves only if closer by this many segment RMS residuals
+boundary_smoothing: 0.25      # noisy clouds, after Algorithm 2: price of a k-NN arc between two segments (0: off)
 geometric_polish: true         # Levenberg-Marquardt polish of each segment's primitive
 
 threads: 0                     # OpenMP threads (0: all cores)

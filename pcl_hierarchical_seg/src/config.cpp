@@ -93,6 +93,8 @@ const Field kFields[] = {
   { "refinement_rounds", &P::refinement_rounds, "rounds of Algorithm 2 at most" },
   { "refinement_margin", &P::refinement_margin,
     "Algorithm 2: a point moves only if closer by this many segment RMS residuals" },
+  { "boundary_smoothing", &P::boundary_smoothing,
+    "after Algorithm 2: price of an arc between two segments (0: off)" },
   { "geometric_polish", &P::geometric_polish,
     "Levenberg-Marquardt polish of each segment's primitive" },
   { "threads", &P::threads, "OpenMP threads (0: all cores)" },

@@ -19,9 +19,9 @@ struct Floor
 // Floors a little below the values measured at default parameters with
 //   build/bench/hps_eval_fit4cad --clouds PC29,PC106,PC120,PC145
 // (docs/REAL_DATA.md records the commit). Measured mIoU / type accuracy:
-//   PC29  (a plane, a cylinder, 4 cones; 2500 points)   0.956 / 1.000
-//   PC106 (2 planes, 2 cylinders; 2500 points)          0.850 / 1.000
-//   PC120 (6 planes; 1500 points)                       0.963 / 1.000
+//   PC29  (a plane, a cylinder, 4 cones; 2500 points)   0.953 / 1.000
+//   PC106 (2 planes, 2 cylinders; 2500 points)          0.833 / 1.000
+//   PC120 (6 planes; 1500 points)                       0.967 / 1.000
 //   PC145 (one torus; 1500 points)                      1.000 / 1.000
 // PC106 was 0.896 until the refinement's tie rule (a point on an edge goes to the lower
 // label, boundary_refinement.h), 0.717 with it, 0.853 once the normals came from the

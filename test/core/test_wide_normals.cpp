@@ -77,6 +77,9 @@ TEST(WideNormals, ADenseNoisyPartKeepsItsHoleWalls)
   hps::SegmentationParameters off, on;
   off.k_normals_wide = 0;
   on.k_normals_wide = 40;
+  // The normals alone: the boundary cuts after Algorithm 2 mend the k 20 run's boundaries too
+  // (0.869 both, measured with them), which would hide what the normals do.
+  off.boundary_smoothing = on.boundary_smoothing = 0;
   const hps_test::TwoRuns r = hps_test::runBoth(m, off, on);
   const std::size_t truth = m.patches.size();
   std::printf("[plate_holes, 100k, 0.2 %% noise] %zu true segments; k 20 normals: %zu "

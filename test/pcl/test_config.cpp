@@ -59,6 +59,7 @@ unusualParameters()
   p.refine = !p.refine;
   p.refinement_rounds = 2;
   p.refinement_margin = 0.25;
+  p.boundary_smoothing = 0.75;
   p.geometric_polish = !p.geometric_polish;
   p.threads = 3;
   return p;

@@ -535,6 +535,13 @@ TEST(HierarchicalPrimitiveSegmentation, RefusesBadInputWithoutCrashing)
   expectRefused(seg, "refinement_margin");
   seg.setRefinementMargin(1);
   testing::internal::CaptureStderr();
+  seg.setBoundarySmoothing(-0.5);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("setBoundarySmoothing"),
+            std::string::npos);
+  expectRefused(seg, "boundary_smoothing");
+  seg.setBoundarySmoothing(0.25);
+  EXPECT_EQ(seg.getBoundarySmoothing(), 0.25);
+  testing::internal::CaptureStderr();
   seg.setProvisionalPoints(1);
   EXPECT_NE(testing::internal::GetCapturedStderr().find("setProvisionalPoints"),
             std::string::npos);

@@ -288,6 +288,20 @@ public:
   {
     return params_.refinement_margin;
   }
+  /// On noisy clouds, after Algorithm 2, the boundaries are placed by graph cuts
+  /// (core/label_smoothing.h): the price of a k-NN arc between two segments, in units of a
+  /// point's squared distance over twice the noise's variance (default 0.25; 0: off).
+  void
+  setBoundarySmoothing(double arc_price)
+  {
+    setParameter(&hps::SegmentationParameters::boundary_smoothing, arc_price,
+                 "setBoundarySmoothing");
+  }
+  double
+  getBoundarySmoothing() const
+  {
+    return params_.boundary_smoothing;
+  }
   /// Segments with fewer points dissolve into their neighbours (0: keep all).
   void
   setMinSegmentPoints(std::size_t points)

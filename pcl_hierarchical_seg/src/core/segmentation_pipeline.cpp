@@ -1,5 +1,6 @@
 #include <pcl_hierarchical_seg/core/geometry_subsample.h>
 #include <pcl_hierarchical_seg/core/inlier_test.h>
+#include <pcl_hierarchical_seg/core/label_smoothing.h>
 #include <pcl_hierarchical_seg/core/noise_estimation.h>
 #include <pcl_hierarchical_seg/core/normal_orientation.h>
 #include <pcl_hierarchical_seg/core/normal_sharpening.h>
@@ -70,6 +71,8 @@ validateParameters(const SegmentationParameters& p)
     fail("refinement_rounds must be >= 0");
   if (!(p.refinement_margin >= 0) || !std::isfinite(p.refinement_margin))
     fail("refinement_margin must be finite and >= 0");
+  if (!(p.boundary_smoothing >= 0) || !std::isfinite(p.boundary_smoothing))
+    fail("boundary_smoothing must be finite and >= 0");
   if (!(p.distance_factor > 0) || !(p.distance_floor >= 0))
     fail("distance_factor must be > 0 and distance_floor >= 0");
   if (!(p.inlier_fraction > 0 && p.inlier_fraction <= 1) ||
@@ -372,6 +375,48 @@ clusterPoints(const PointGeometry& geometry, const SegmentationParameters& param
   return buildClusterTree(geometry.data, geometry.graph, options);
 }
 
+namespace {
+
+// Two rounds of label_smoothing.h's cuts, each on the primitives refitted after the last
+// (measured on the generator's noisy parts: one round 0.764, two 0.770, three 0.765 on the
+// ten below the floor; docs/SEGMENTATION.md). Clean clouds are left alone: there the
+// nearest primitive is exact, and the noise level (round-off) would truncate every distance.
+constexpr int kSmoothingRounds = 2;
+
+Segmentation
+smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
+                        const SegmentFitOptions& fit, const SegmentationParameters& params,
+                        double noise_level)
+{
+  for (int round = 0; round < kSmoothingRounds; ++round) {
+    std::vector<std::optional<Primitive>> primitives(seg.segments.size());
+    std::vector<NodeId> nodes(seg.segments.size());
+    LabelSmoothingOptions options;
+    options.noise_level = noise_level;
+    options.arc_price = params.boundary_smoothing;
+    options.label_noise_levels.resize(seg.segments.size(), 0.0);
+    for (std::size_t s = 0; s < seg.segments.size(); ++s) {
+      nodes[s] = seg.segments[s].node;
+      options.label_noise_levels[s] = seg.segments[s].relative_rms; // of a unit diagonal
+      if (seg.segments[s].fit.ok())
+        primitives[s] = seg.segments[s].fit.primitive;
+    }
+    std::vector<std::uint32_t> smoothed = seg.labels;
+    if (smoothLabels(geometry.data, geometry.graph, primitives, smoothed, options).moved == 0)
+      break;
+    // A segment that gained or lost points is no longer the tree node it was cut as.
+    for (std::size_t p = 0; p < smoothed.size(); ++p)
+      if (smoothed[p] != seg.labels[p]) {
+        nodes[seg.labels[p]] = kNoNode;
+        nodes[smoothed[p]] = kNoNode;
+      }
+    seg = makeSegmentation(geometry.data, smoothed, fit, 1.0, nodes, params.threads);
+  }
+  return seg;
+}
+
+} // namespace
+
 Segmentation
 segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
             const SegmentationParameters& params, StageTimings* timings)
@@ -433,6 +478,10 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   t.refinement += lap(clock);
   Segmentation seg = makeSegmentation(geometry.data, labels, fit, 1.0, cut, params.threads);
   t.fitting += lap(clock);
+  if (params.boundary_smoothing > 0 && test.noise_level > kCleanNoiseRatio * geometry.spacing) {
+    seg = smoothSegmentBoundaries(geometry, std::move(seg), fit, params, test.noise_level);
+    t.refinement += lap(clock);
+  }
   return seg;
 }
 

@@ -149,6 +149,12 @@ struct SegmentationParameters
   /// The provisional segmentations of primitive_normal_passes use 0 (docs/SEGMENTATION.md).
   double refinement_margin = 1.0;
   bool geometric_polish = true; ///< Levenberg-Marquardt on each segment's primitive
+  /// On a noisy cloud (measured noise above kCleanNoiseRatio of the spacing, or noise_level
+  /// given), after Algorithm 2, the boundaries are placed by graph cuts over the k-NN graph
+  /// (label_smoothing.h, two rounds with refits): this is the price of an arc between two
+  /// segments, in units of a point's squared distance over 2 sigma^2. 0: off. Measured on the
+  /// generator's noisy parts: 0.847 -> 0.869 mean mIoU (DECISIONS D46).
+  double boundary_smoothing = 0.25;
 
   int threads = 0; ///< <= 0: all cores
 };

@@ -1,0 +1,183 @@
+// Tests of the boundary smoothing (core/label_smoothing.h): at a noisy tangent join, where a
+// point's own distances decide its side little better than a coin, the cuts place the
+// boundary by its neighbourhood's evidence; exact boundaries and the input order do not
+// change the result.
+#include <pcl_hierarchical_seg/core/label_smoothing.h>
+#include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <numeric>
+#include <random>
+
+#include "labelled_edges.h"
+#include "pipeline_fixtures.h"
+
+using namespace hps_test;
+
+namespace {
+/// The true primitives of roundedEdge(radius): top plane, fillet, side plane.
+std::vector<std::optional<hps::Primitive>>
+roundedEdgePrimitives(double radius)
+{
+  hps::Plane top, side;
+  top.normal = Eigen::Vector3d::UnitZ();
+  top.d = 0;
+  side.normal = Eigen::Vector3d::UnitX();
+  side.d = -radius;
+  hps::Cylinder fillet;
+  fillet.axis_point = Eigen::Vector3d(0, 0, -radius);
+  fillet.axis_dir = Eigen::Vector3d::UnitY();
+  fillet.radius = radius;
+  return { hps::Primitive(top), hps::Primitive(fillet), hps::Primitive(side) };
+}
+
+/// Each point's nearest primitive: the labels a point's own distances give.
+std::vector<std::uint32_t>
+nearestLabels(const hps::PointData& data, const std::vector<std::optional<hps::Primitive>>& p)
+{
+  std::vector<std::uint32_t> labels(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    double best = 1e300;
+    for (std::uint32_t l = 0; l < p.size(); ++l) {
+      const double d = hps::distance(*p[l], data.positions[i]);
+      if (d < best) {
+        best = d;
+        labels[i] = l;
+      }
+    }
+  }
+  return labels;
+}
+
+std::size_t
+wrongLabels(const std::vector<std::uint32_t>& labels, const std::vector<std::uint32_t>& truth)
+{
+  std::size_t wrong = 0;
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    wrong += labels[p] != truth[p];
+  return wrong;
+}
+} // namespace
+
+TEST(LabelSmoothing, PlacesANoisyTangentBoundaryByItsNeighbourhood)
+{
+  std::mt19937_64 rng(211);
+  constexpr double radius = 0.5, sigma = 0.01;
+  const Roof edge = roundedEdge(rng, radius, 1.0, sigma, 1500);
+  const auto primitives = roundedEdgePrimitives(radius);
+  const hps::NeighbourGraph graph =
+      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  const std::vector<std::uint32_t> nearest = nearestLabels(edge.data, primitives);
+  std::vector<std::uint32_t> smoothed = nearest;
+  hps::LabelSmoothingOptions options;
+  options.noise_level = sigma;
+  const hps::LabelSmoothingResult result =
+      hps::smoothLabels(edge.data, graph, primitives, smoothed, options);
+  const std::size_t before = wrongLabels(nearest, edge.truth);
+  const std::size_t after = wrongLabels(smoothed, edge.truth);
+  std::cout << "points off their true face (of " << edge.truth.size() << "): nearest primitive "
+            << before << ", smoothed " << after << " (" << result.moved << " moves, "
+            << result.sweeps << " sweeps)\n";
+  ASSERT_GT(before, 300u);          // the tangent joins are ambiguous within the noise
+  EXPECT_LT(3 * after, 2 * before); // 693 -> 329 when written
+  EXPECT_GT(result.moved, 0u);
+  EXPECT_LE(result.sweeps, options.max_sweeps);
+}
+
+TEST(LabelSmoothing, LeavesExactBoundariesAndFarPointsAlone)
+{
+  // A noise-free rounded edge labelled by its faces, smoothed as if its noise level were
+  // 0.002: away from the tangent lines every point lies on its own primitive and beyond the
+  // truncation of the others, so no arc price outweighs its data.
+  std::mt19937_64 rng(212);
+  constexpr double radius = 0.5;
+  const Roof edge = roundedEdge(rng, radius, 1.0, 0.0, 1000);
+  const hps::NeighbourGraph graph =
+      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  std::vector<std::uint32_t> labels = edge.truth;
+  hps::LabelSmoothingOptions options;
+  options.noise_level = 0.002; // as a noisy cloud would measure it
+  hps::smoothLabels(edge.data, graph, roundedEdgePrimitives(radius), labels, options);
+  // Within the noise level of the tangent lines both primitives explain a point: the few
+  // that move there are all the change.
+  std::size_t moved = 0;
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    if (labels[p] != edge.truth[p]) {
+      ++moved;
+      const Eigen::Vector3d& x = edge.data.positions[p];
+      const double from_top = std::abs(x.x()), from_side = std::abs(x.z() + radius);
+      EXPECT_LT(std::min(from_top, from_side), 0.1 * radius) << "point " << p;
+    }
+  EXPECT_LT(moved * 20, labels.size());
+}
+
+TEST(LabelSmoothing, SameLabelsInAnyInputOrder)
+{
+  std::mt19937_64 rng(213);
+  constexpr double radius = 0.5, sigma = 0.01;
+  const Roof edge = roundedEdge(rng, radius, 1.0, sigma, 800);
+  const auto primitives = roundedEdgePrimitives(radius);
+  hps::LabelSmoothingOptions options;
+  options.noise_level = sigma;
+  const auto smoothed = [&](const std::vector<std::size_t>& order) {
+    hps::PointData data;
+    for (const std::size_t i : order)
+      data.positions.push_back(edge.data.positions[i]);
+    const hps::NeighbourGraph graph =
+        hps::symmetricKnnGraph(hps::bruteForceKnnTable(data.positions, 10), 10);
+    std::vector<std::uint32_t> labels = nearestLabels(data, primitives);
+    hps::smoothLabels(data, graph, primitives, labels, options);
+    std::vector<std::uint32_t> in_input_order(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      in_input_order[order[k]] = labels[k];
+    return in_input_order;
+  };
+  std::vector<std::size_t> order(edge.data.size());
+  std::iota(order.begin(), order.end(), 0);
+  const std::vector<std::uint32_t> reference = smoothed(order);
+  std::shuffle(order.begin(), order.end(), rng);
+  EXPECT_EQ(smoothed(order), reference);
+}
+
+TEST(LabelSmoothing, WithoutANoiseLevelOrAMatchingGraphNothingChanges)
+{
+  std::mt19937_64 rng(214);
+  const Roof edge = roundedEdge(rng, 0.5, 1.0, 0.01, 300);
+  const auto primitives = roundedEdgePrimitives(0.5);
+  const hps::NeighbourGraph graph =
+      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  const std::vector<std::uint32_t> nearest = nearestLabels(edge.data, primitives);
+  std::vector<std::uint32_t> labels = nearest;
+  hps::LabelSmoothingOptions options; // noise_level 0
+  EXPECT_EQ(hps::smoothLabels(edge.data, graph, primitives, labels, options).moved, 0u);
+  EXPECT_EQ(labels, nearest);
+  options.noise_level = 0.01;
+  const hps::NeighbourGraph empty;
+  EXPECT_EQ(hps::smoothLabels(edge.data, empty, primitives, labels, options).moved, 0u);
+  EXPECT_EQ(labels, nearest);
+  // Unlabelled points neither move nor pull their neighbours.
+  labels.assign(labels.size(), hps::kUnlabelled);
+  EXPECT_EQ(hps::smoothLabels(edge.data, graph, primitives, labels, options).moved, 0u);
+}
+
+// In the pipeline: a noisy part's tangent joins (nozzle: cylinders, cone and torus blended
+// into each other) gain, and a clean part's labels do not change.
+TEST(LabelSmoothing, InThePipelineANoisyPartsTangentJoinsGainAndACleanPartIsUntouched)
+{
+  hps::SegmentationParameters off, on;
+  off.boundary_smoothing = 0;
+  const auto noisy = hps_test::generatedPart("nozzle", 30000, 0.002);
+  const hps_test::TwoRuns n = hps_test::runBoth(noisy, off, on);
+  std::printf("[nozzle, 30k, 0.2 %% noise] mIoU without the cuts %.3f (%zu segments), with "
+              "%.3f (%zu)\n",
+              n.miou_a, n.a.segmentation.segments.size(), n.miou_b,
+              n.b.segmentation.segments.size());
+  EXPECT_GT(n.miou_b, n.miou_a + 0.05); // 0.814 -> 0.910 when written
+  const auto clean = hps_test::generatedPart("nozzle", 30000, 0.0);
+  const hps_test::TwoRuns c = hps_test::runBoth(clean, off, on);
+  EXPECT_EQ(c.a.segmentation.labels, c.b.segmentation.labels);
+}
