@@ -164,20 +164,21 @@ TEST(LabelSmoothing, WithoutANoiseLevelOrAMatchingGraphNothingChanges)
   EXPECT_EQ(hps::smoothLabels(edge.data, graph, primitives, labels, options).moved, 0u);
 }
 
-// In the pipeline: a noisy part's tangent joins (nozzle: cylinders, cone and torus blended
-// into each other) gain, and a clean part's labels do not change.
+// In the pipeline: a noisy part's tangent joins (rounded_box: six faces, twelve quarter
+// cylinders and eight sphere octants, all tangent-continuous) gain, and a clean part's labels
+// do not change.
 TEST(LabelSmoothing, InThePipelineANoisyPartsTangentJoinsGainAndACleanPartIsUntouched)
 {
   hps::SegmentationParameters off, on;
   off.boundary_smoothing = 0;
-  const auto noisy = hps_test::generatedPart("nozzle", 30000, 0.002);
+  const auto noisy = hps_test::generatedPart("rounded_box", 30000, 0.002);
   const hps_test::TwoRuns n = hps_test::runBoth(noisy, off, on);
-  std::printf("[nozzle, 30k, 0.2 %% noise] mIoU without the cuts %.3f (%zu segments), with "
-              "%.3f (%zu)\n",
-              n.miou_a, n.a.segmentation.segments.size(), n.miou_b,
-              n.b.segmentation.segments.size());
-  EXPECT_GT(n.miou_b, n.miou_a + 0.05); // 0.814 -> 0.910 when written
-  const auto clean = hps_test::generatedPart("nozzle", 30000, 0.0);
+  std::printf(
+      "[rounded_box, 30k, 0.2 %% noise] mIoU without the cuts %.3f (%zu segments), with "
+      "%.3f (%zu)\n",
+      n.miou_a, n.a.segmentation.segments.size(), n.miou_b, n.b.segmentation.segments.size());
+  EXPECT_GT(n.miou_b, n.miou_a + 0.05); // 0.577 -> 0.683 when written
+  const auto clean = hps_test::generatedPart("rounded_box", 30000, 0.0);
   const hps_test::TwoRuns c = hps_test::runBoth(clean, off, on);
   EXPECT_EQ(c.a.segmentation.labels, c.b.segmentation.labels);
 }

@@ -77,8 +77,8 @@ TEST(WideNormals, ADenseNoisyPartKeepsItsHoleWalls)
   hps::SegmentationParameters off, on;
   off.k_normals_wide = 0;
   on.k_normals_wide = 40;
-  // The normals alone: the boundary cuts after Algorithm 2 mend the k 20 run's boundaries too
-  // (0.869 both, measured with them), which would hide what the normals do.
+  // The normals alone, without the boundary cuts after Algorithm 2 (with them: 0.734 in 20
+  // segments against 0.869 in 10).
   off.boundary_smoothing = on.boundary_smoothing = 0;
   const hps_test::TwoRuns r = hps_test::runBoth(m, off, on);
   const std::size_t truth = m.patches.size();

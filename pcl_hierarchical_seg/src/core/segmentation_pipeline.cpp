@@ -308,6 +308,13 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   // Fit4CAD nothing (0.780 against 0.781), and a clean flange's bore came out in two halves
   // (0.884 against 0.994); docs/SEGMENTATION.md "A margin in Algorithm 2".
   provisional.refinement_margin = 0;
+  // No graph cuts of the boundaries (boundary_smoothing): the provisional segmentations only
+  // lend their primitives' normals. With the cuts here as well, the generator's noisy parts
+  // measured alike (0.869 against 0.867 at 30,000 points, 0.891 against 0.886 at 100,000),
+  // but the real scans came out more fragmented (the depth camera's curvsurf_sample with its
+  // preset 20 segments against 13, the milk carton 113 against 104), for 0.3 s more at
+  // 100,000 noisy points (docs/SEGMENTATION.md).
+  provisional.boundary_smoothing = 0;
   const double passes = pass_count;
   // A large cloud's subsample is chosen, and its graph built, once: only its normals change
   // from pass to pass.
@@ -377,6 +384,28 @@ clusterPoints(const PointGeometry& geometry, const SegmentationParameters& param
 
 namespace {
 
+// A segment that gained or lost points is no longer the tree node it was cut as: the nodes
+// (by label) of the labels any point left or joined are forgotten.
+void
+forgetMovedNodes(const std::vector<std::uint32_t>& before,
+                 const std::vector<std::uint32_t>& after, std::vector<NodeId>& node_of_label)
+{
+  for (std::size_t p = 0; p < after.size(); ++p)
+    if (after[p] != before[p])
+      for (const std::uint32_t label : { before[p], after[p] })
+        if (label < node_of_label.size())
+          node_of_label[label] = kNoNode;
+}
+
+std::vector<NodeId>
+nodesOf(const Segmentation& seg)
+{
+  std::vector<NodeId> nodes(seg.segments.size());
+  for (std::size_t s = 0; s < seg.segments.size(); ++s)
+    nodes[s] = seg.segments[s].node;
+  return nodes;
+}
+
 // Two rounds of label_smoothing.h's cuts, each on the primitives refitted after the last
 // (measured on the generator's noisy parts: one round 0.764, two 0.770, three 0.765 on the
 // ten below the floor; docs/SEGMENTATION.md). Clean clouds are left alone: there the
@@ -390,13 +419,11 @@ smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
 {
   for (int round = 0; round < kSmoothingRounds; ++round) {
     std::vector<std::optional<Primitive>> primitives(seg.segments.size());
-    std::vector<NodeId> nodes(seg.segments.size());
     LabelSmoothingOptions options;
     options.noise_level = noise_level;
     options.arc_price = params.boundary_smoothing;
     options.label_noise_levels.resize(seg.segments.size(), 0.0);
     for (std::size_t s = 0; s < seg.segments.size(); ++s) {
-      nodes[s] = seg.segments[s].node;
       options.label_noise_levels[s] = seg.segments[s].relative_rms; // of a unit diagonal
       if (seg.segments[s].fit.ok())
         primitives[s] = seg.segments[s].fit.primitive;
@@ -404,13 +431,24 @@ smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
     std::vector<std::uint32_t> smoothed = seg.labels;
     if (smoothLabels(geometry.data, geometry.graph, primitives, smoothed, options).moved == 0)
       break;
-    // A segment that gained or lost points is no longer the tree node it was cut as.
-    for (std::size_t p = 0; p < smoothed.size(); ++p)
-      if (smoothed[p] != seg.labels[p]) {
-        nodes[seg.labels[p]] = kNoNode;
-        nodes[smoothed[p]] = kNoNode;
-      }
+    std::vector<NodeId> nodes = nodesOf(seg);
+    forgetMovedNodes(seg.labels, smoothed, nodes);
     seg = makeSegmentation(geometry.data, smoothed, fit, 1.0, nodes, params.threads);
+  }
+  // A cut can leave a segment a few points (its others went to a neighbour): fragments
+  // dissolve as after Algorithm 2 (rounds 0: the dissolution only).
+  const bool fragments =
+      std::any_of(seg.segments.begin(), seg.segments.end(), [&](const Segment& s) {
+        return s.points.size() < params.min_segment_points;
+      });
+  if (fragments) {
+    BoundaryRefinementOptions ro = refinementOptions(params);
+    ro.max_rounds = 0;
+    std::vector<std::uint32_t> labels = seg.labels;
+    refineBoundaries(geometry.data, geometry.graph, labels, ro);
+    std::vector<NodeId> nodes = nodesOf(seg);
+    forgetMovedNodes(seg.labels, labels, nodes);
+    seg = makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads);
   }
   return seg;
 }
@@ -468,13 +506,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
     mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
   t.cut += lap(clock);
   refine();
-  // A segment that gained or lost points is no longer the tree node it was cut as.
-  for (std::size_t p = 0; p < labels.size(); ++p)
-    if (labels[p] != cut_labels[p]) {
-      cut[cut_labels[p]] = kNoNode;
-      if (labels[p] < cut.size())
-        cut[labels[p]] = kNoNode;
-    }
+  forgetMovedNodes(cut_labels, labels, cut);
   t.refinement += lap(clock);
   Segmentation seg = makeSegmentation(geometry.data, labels, fit, 1.0, cut, params.threads);
   t.fitting += lap(clock);
