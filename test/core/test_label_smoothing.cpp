@@ -88,6 +88,42 @@ TEST(LabelSmoothing, PlacesANoisyTangentBoundaryByItsNeighbourhood)
   EXPECT_LE(result.sweeps, options.max_sweeps);
 }
 
+// The angle between a point's normal and each primitive's tells the sides of a tangent join
+// apart to first order in the distance from the tangent line (the distances only to second
+// order): with normals tilted by 3 degrees of noise, far fewer points stay on the wrong side.
+TEST(LabelSmoothing, NormalsSharpenATangentBoundary)
+{
+  std::mt19937_64 rng(215);
+  constexpr double radius = 0.5, sigma = 0.01, tilt_deg = 3.0;
+  const Roof edge = roundedEdge(rng, radius, 1.0, sigma, 1500);
+  const auto primitives = roundedEdgePrimitives(radius);
+  const hps::NeighbourGraph graph =
+      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  std::normal_distribution<double> tilt(0.0, tilt_deg * kPi / 180.0);
+  std::vector<Eigen::Vector3d> normals = edge.data.normals;
+  for (Eigen::Vector3d& n : normals)
+    n = (n + Eigen::Vector3d(tilt(rng), tilt(rng), tilt(rng))).normalized();
+  const std::vector<std::uint32_t> nearest = nearestLabels(edge.data, primitives);
+  hps::LabelSmoothingOptions options;
+  options.noise_level = sigma;
+  std::vector<std::uint32_t> by_distance = nearest, with_angles = nearest;
+  hps::smoothLabels(edge.data, graph, primitives, by_distance, options);
+  options.normals = &normals;
+  options.normal_sigma = 2 * tilt_deg * kPi / 180.0;
+  hps::smoothLabels(edge.data, graph, primitives, with_angles, options);
+  const std::size_t wrong_distance = wrongLabels(by_distance, edge.truth);
+  const std::size_t wrong_angles = wrongLabels(with_angles, edge.truth);
+  std::cout << "points off their true face: distances " << wrong_distance
+            << ", distances and angles " << wrong_angles << "\n";
+  EXPECT_LT(2 * wrong_angles, wrong_distance);
+  // Normals of the wrong size are ignored, not read past their end.
+  std::vector<Eigen::Vector3d> short_normals(normals.begin(), normals.begin() + 10);
+  options.normals = &short_normals;
+  std::vector<std::uint32_t> ignored = nearest;
+  hps::smoothLabels(edge.data, graph, primitives, ignored, options);
+  EXPECT_EQ(ignored, by_distance);
+}
+
 TEST(LabelSmoothing, LeavesExactBoundariesAndFarPointsAlone)
 {
   // A noise-free rounded edge labelled by its faces, smoothed as if its noise level were
@@ -177,7 +213,7 @@ TEST(LabelSmoothing, InThePipelineANoisyPartsTangentJoinsGainAndACleanPartIsUnto
       "[rounded_box, 30k, 0.2 %% noise] mIoU without the cuts %.3f (%zu segments), with "
       "%.3f (%zu)\n",
       n.miou_a, n.a.segmentation.segments.size(), n.miou_b, n.b.segmentation.segments.size());
-  EXPECT_GT(n.miou_b, n.miou_a + 0.05); // 0.577 -> 0.683 when written
+  EXPECT_GT(n.miou_b, n.miou_a + 0.05); // 0.577 -> 0.835 when written
   const auto clean = hps_test::generatedPart("rounded_box", 30000, 0.0);
   const hps_test::TwoRuns c = hps_test::runBoth(clean, off, on);
   EXPECT_EQ(c.a.segmentation.labels, c.b.segmentation.labels);

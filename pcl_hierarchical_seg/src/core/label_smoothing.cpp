@@ -70,11 +70,23 @@ smoothLabels(const PointData& data, const NeighbourGraph& graph,
   for (const Primitive& primitive : stored)
     evaluators.emplace_back(primitive);
   double cap = 0, inv_two_sigma2 = 0; // the current pair's truncation and 1 / (2 sigma^2)
+  const bool have_angles =
+      options.normals && options.normals->size() == n && options.normal_sigma > 0;
+  bool angles = have_angles;
+  const double angle_cap = options.truncation * options.normal_sigma;
+  const double inv_two_tau2 =
+      have_angles ? 1.0 / (2.0 * options.normal_sigma * options.normal_sigma) : 0.0;
   const auto dataCost = [&](PointIndex p, std::uint32_t l) {
-    double d = cap;
-    if (l < has_primitive.size() && has_primitive[l])
-      d = std::min(cap, evaluators[l].distance(data.positions[p]));
-    return d * d * inv_two_sigma2;
+    double d = cap, a = angle_cap;
+    if (l < has_primitive.size() && has_primitive[l]) {
+      const Eigen::Vector3d& x = data.positions[p];
+      d = std::min(cap, evaluators[l].distance(x));
+      if (angles) {
+        const double c = std::abs(evaluators[l].normalAt(x).dot((*options.normals)[p]));
+        a = std::min(angle_cap, std::acos(std::min(1.0, c)));
+      }
+    }
+    return d * d * inv_two_sigma2 + (angles ? a * a * inv_two_tau2 : 0.0);
   };
   // Boundary points are visited in place order, so that the cuts do not depend on the
   // input's order.
@@ -132,6 +144,7 @@ smoothLabels(const PointData& data, const NeighbourGraph& graph,
       }
       cap = options.truncation * sigma;
       inv_two_sigma2 = 1.0 / (2.0 * sigma * sigma);
+      angles = have_angles && sigma >= options.angle_min_noise * options.noise_level;
       // An a-b swap: points labelled a or b may take either label, nothing else moves. Only
       // the band within `band_hops` arcs of the a-b boundary takes part: the energy has no
       // term for connectivity, and a primitive's extension passes near points of other faces

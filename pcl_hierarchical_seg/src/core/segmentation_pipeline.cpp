@@ -288,6 +288,23 @@ provisionalSubsampleSize(const PointGeometry& g, const SegmentationParameters& p
   return size > 0 && g.data.size() > size ? size : 0;
 }
 
+namespace {
+// The noise level the inlier tests and the boundary cuts use: given, or measured.
+double
+effectiveNoiseLevel(const PointGeometry& g, const SegmentationParameters& params)
+{
+  return params.noise_level > 0 ? params.noise_level : g.noise_level;
+}
+
+// The boundary cuts run on noisy clouds only (label_smoothing.h).
+bool
+boundaryCutsApply(const PointGeometry& g, const SegmentationParameters& params)
+{
+  return effectiveNoiseLevel(g, params) > kCleanNoiseRatio * g.spacing;
+}
+
+} // namespace
+
 void
 adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters& params,
                                  StageTimings* timings,
@@ -297,6 +314,8 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   const int pass_count = provisionalPassCount(g, params);
   if (pass_count == 0)
     return;
+  if (params.boundary_smoothing > 0 && boundaryCutsApply(g, params))
+    g.measured_normals = g.data.normals;
   auto clock = std::chrono::steady_clock::now();
   // The provisional segmentations are always the inlier-test cut with its joins: the
   // epsilon and count cuts have no notion of noise, and the cut asked for reads the final
@@ -406,6 +425,32 @@ nodesOf(const Segmentation& seg)
   return nodes;
 }
 
+// tau of the cuts' angle term: twice the spread of the measured normals about their segments'
+// primitives, from the median angle (for a Gaussian tilt of spread tau in two directions the
+// angle is Rayleigh-distributed, median 1.1774 tau). The median is the faces' interiors; the
+// band along a boundary, where the term matters, is blurred more: twice that measured best
+// on the generator's ten weakest noisy parts (1.5 times: 0.792; twice: 0.794; a fixed 3, 5,
+// 7, 10, 20 degrees: 0.791, 0.792, 0.794, 0.792, 0.783).
+double
+normalSpread(const PointData& data, const std::vector<Eigen::Vector3d>& normals,
+             const Segmentation& seg)
+{
+  std::vector<double> angles;
+  angles.reserve(normals.size());
+  for (const Segment& s : seg.segments) {
+    if (!s.fit.ok())
+      continue;
+    const PrimitiveEvaluator primitive(s.fit.primitive);
+    for (const PointIndex p : s.points)
+      angles.push_back(std::acos(
+          std::min(1.0, std::abs(primitive.normalAt(data.positions[p]).dot(normals[p])))));
+  }
+  if (angles.empty())
+    return 0.0;
+  std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
+  return 2.0 * angles[angles.size() / 2] / 1.1774;
+}
+
 // Two rounds of label_smoothing.h's cuts, each on the primitives refitted after the last
 // (measured on the generator's noisy parts: one round 0.764, two 0.770, three 0.765 on the
 // ten below the floor; docs/SEGMENTATION.md). Clean clouds are left alone: there the
@@ -422,6 +467,12 @@ smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
     LabelSmoothingOptions options;
     options.noise_level = noise_level;
     options.arc_price = params.boundary_smoothing;
+    const std::vector<Eigen::Vector3d>& normals =
+        geometry.measured_normals.empty() ? geometry.data.normals : geometry.measured_normals;
+    if (normals.size() == geometry.data.size()) {
+      options.normals = &normals;
+      options.normal_sigma = normalSpread(geometry.data, normals, seg);
+    }
     options.label_noise_levels.resize(seg.segments.size(), 0.0);
     for (std::size_t s = 0; s < seg.segments.size(); ++s) {
       options.label_noise_levels[s] = seg.segments[s].relative_rms; // of a unit diagonal
@@ -465,7 +516,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   auto clock = std::chrono::steady_clock::now();
   const SegmentFitOptions fit = segmentFitOptions(params);
   InlierTestOptions test;
-  test.noise_level = params.noise_level > 0 ? params.noise_level : geometry.noise_level;
+  test.noise_level = effectiveNoiseLevel(geometry, params);
   test.distance_factor = params.distance_factor;
   test.distance_floor = params.distance_floor;
   test.inlier_fraction = params.inlier_fraction;
@@ -510,7 +561,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   t.refinement += lap(clock);
   Segmentation seg = makeSegmentation(geometry.data, labels, fit, 1.0, cut, params.threads);
   t.fitting += lap(clock);
-  if (params.boundary_smoothing > 0 && test.noise_level > kCleanNoiseRatio * geometry.spacing) {
+  if (params.boundary_smoothing > 0 && boundaryCutsApply(geometry, params)) {
     seg = smoothSegmentBoundaries(geometry, std::move(seg), fit, params, test.noise_level);
     t.refinement += lap(clock);
   }

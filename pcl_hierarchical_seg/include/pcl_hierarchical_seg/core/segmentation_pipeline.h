@@ -151,9 +151,10 @@ struct SegmentationParameters
   bool geometric_polish = true; ///< Levenberg-Marquardt on each segment's primitive
   /// On a noisy cloud (measured noise above kCleanNoiseRatio of the spacing, or noise_level
   /// given), after Algorithm 2, the boundaries are placed by graph cuts over the k-NN graph
-  /// (label_smoothing.h, two rounds with refits): this is the price of an arc between two
-  /// segments, in units of a point's squared distance over 2 sigma^2. 0: off. Measured on the
-  /// generator's noisy parts: 0.847 -> 0.869 mean mIoU (DECISIONS D46).
+  /// (label_smoothing.h: points' distances and normals against the segments' primitives, two
+  /// rounds with refits): this is the price of an arc between two segments, in units of a
+  /// point's data terms. 0: off. Measured on the generator's noisy parts: 0.847 -> 0.883 mean
+  /// mIoU (DECISIONS D46).
   double boundary_smoothing = 0.25;
 
   int threads = 0; ///< <= 0: all cores
@@ -186,6 +187,10 @@ struct PointGeometry
   double noise_level = 0;
   /// The normals were estimated (not given): only those are replaced by the primitives'.
   bool normals_estimated = false;
+  /// The normals as estimated (or given), kept when the provisional primitives' normals
+  /// replace them in `data` on a noisy cloud: the boundary cuts (boundary_smoothing) compare
+  /// them with the final primitives'. Empty otherwise (then `data.normals` are those).
+  std::vector<Eigen::Vector3d> measured_normals;
 };
 
 /// A k-NN search of the framed positions: the table of their k nearest neighbours.
