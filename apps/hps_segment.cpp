@@ -442,8 +442,7 @@ main(int argc, char** argv)
   value("%s ", input.c_str());
   hps::LoadedCloud cloud;
   try {
-    cloud = hps::isMeshFile(input) ? hps::loadMeshAsCloud(input, mesh_points)
-                                   : hps::loadCloud(input);
+    cloud = hps::loadCloudOrMesh(input, mesh_points);
   } catch (const hps::FileError& e) {
     print_info("[failed]\n");
     return failure(kExitInput, e.what());

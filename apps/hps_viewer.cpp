@@ -552,8 +552,7 @@ main(int argc, char** argv)
   hps::LoadedCloud cloud;
   try {
     // A mesh: the 100,000 points hps_segment samples from it by default (the same seed).
-    cloud = hps::isMeshFile(input) ? hps::loadMeshAsCloud(input, hps::kDefaultMeshPoints)
-                                   : hps::loadCloud(input);
+    cloud = hps::loadCloudOrMesh(input);
   } catch (const std::exception& e) {
     print_info("[failed]\n");
     return failure(kExitInput, e.what()); // FileError: "FILE: problem"

@@ -154,15 +154,14 @@ main(int argc, char** argv)
       std::vector<std::uint32_t> triangle_of;
       const std::vector<Eigen::Vector3d> points =
           hps::sampleMeshSurface(mesh, args.points, args.seed, &triangle_of);
-      std::vector<Eigen::Vector3d> facet_normals; // the winding's side
-      for (const std::uint32_t t : triangle_of) {
-        if (!args.facet_normals)
-          break; // only when asked for
-        const Eigen::Vector3i& tri = mesh.triangles[t];
-        facet_normals.push_back((mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
-                                    .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]])
-                                    .normalized());
-      }
+      std::vector<Eigen::Vector3d> facet_normals; // the winding's side, only when asked for
+      if (args.facet_normals)
+        for (const std::uint32_t t : triangle_of) {
+          const Eigen::Vector3i& tri = mesh.triangles[t];
+          facet_normals.push_back((mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
+                                      .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]])
+                                      .normalized());
+        }
       if (!args.write_clouds.empty()) {
         std::ofstream out(args.write_clouds + "/" +
                           std::filesystem::path(name).stem().string() + ".xyz");

@@ -120,4 +120,10 @@ loadMeshAsCloud(const std::string& path, std::size_t count, std::uint64_t seed)
   return cloud;
 }
 
+LoadedCloud
+loadCloudOrMesh(const std::string& path, std::size_t mesh_points)
+{
+  return isMeshFile(path) ? loadMeshAsCloud(path, mesh_points) : loadCloud(path);
+}
+
 } // namespace hps

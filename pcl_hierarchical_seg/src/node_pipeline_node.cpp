@@ -227,8 +227,7 @@ processJob(Context& context, const Job& job, const Disposal& disposal)
   context.debugDelay();
   LoadedCloud cloud;
   try {
-    cloud = isMeshFile(job.load_path) ? loadMeshAsCloud(job.load_path, config.mesh_points)
-                                      : loadCloud(job.load_path);
+    cloud = loadCloudOrMesh(job.load_path, config.mesh_points);
   } catch (const FileError& e) {
     recordFailure(context, job, record, JobStage::Input, job.input + ": " + e.problem(),
                   disposal);

@@ -23,6 +23,9 @@ struct TriangleMesh
   std::vector<Eigen::Vector3i> triangles; ///< vertex indices, counter-clockwise
 };
 
+/// Points sampled from a mesh when nobody says how many (hps_segment, hps_viewer, hps_node).
+constexpr std::size_t kDefaultMeshPoints = 100000;
+
 /// Appends the polygon with these vertex indices as a fan of triangles from its first corner
 /// (the polygons of OFF files and of pcl::PolygonMesh; fewer than three corners add none).
 void

@@ -30,9 +30,6 @@ readTriangleMesh(const std::string& path);
 TriangleMesh
 toTriangleMesh(const pcl::PolygonMesh& polygons);
 
-/// Points sampled from a mesh when nobody says how many (hps_segment, hps_viewer, hps_node).
-constexpr std::size_t kDefaultMeshPoints = 100000;
-
 /// A count of points to sample as typed ("--mesh-points 20000", `mesh_points: 20000`): digits
 /// only, 1 to 100,000,000. Throws std::invalid_argument saying so.
 std::size_t
@@ -47,5 +44,10 @@ isMeshFile(const std::string& path);
 /// points sampled". Throws FileError as readTriangleMesh, and when `count` is 0.
 LoadedCloud
 loadMeshAsCloud(const std::string& path, std::size_t count, std::uint64_t seed = 1);
+
+/// The input of the apps and the node: a mesh (isMeshFile) sampled at `mesh_points` points by
+/// loadMeshAsCloud, any other file read by loadCloud.
+LoadedCloud
+loadCloudOrMesh(const std::string& path, std::size_t mesh_points = kDefaultMeshPoints);
 
 } // namespace hps

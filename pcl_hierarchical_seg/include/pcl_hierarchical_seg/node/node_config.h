@@ -29,6 +29,7 @@
 /// and the key; the segmentation section has the messages of io/config.h, with the lines of
 /// the node file.
 
+#include <pcl_hierarchical_seg/core/mesh_sampling.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/io/file_error.h>
 
@@ -65,7 +66,7 @@ struct NodeConfig
   std::string stdin_name = "stdin";
   bool estimate_normals = false;
   /// Points sampled from an .stl or .off input (io/mesh_io.h), 1 to 100,000,000.
-  std::size_t mesh_points = 100000;
+  std::size_t mesh_points = kDefaultMeshPoints;
 
   std::string output_directory;
   bool labelled_cloud = true;
