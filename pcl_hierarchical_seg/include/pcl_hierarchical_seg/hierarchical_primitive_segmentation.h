@@ -289,8 +289,9 @@ public:
     return params_.refinement_margin;
   }
   /// On noisy clouds, after Algorithm 2, the boundaries are placed by graph cuts
-  /// (core/label_smoothing.h): the price of a k-NN arc between two segments, in units of a
-  /// point's squared distance over twice the noise's variance (default 0.25; 0: off).
+  /// (core/label_smoothing.h: the points' distances and normals against the segments'
+  /// primitives): the price of a k-NN arc between two segments, in units of a point's data
+  /// terms (default 0.25; 0: off).
   void
   setBoundarySmoothing(double arc_price)
   {

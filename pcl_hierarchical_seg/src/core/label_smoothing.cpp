@@ -57,18 +57,11 @@ smoothLabels(const PointData& data, const NeighbourGraph& graph,
     return l < options.label_noise_levels.size() ? options.label_noise_levels[l]
                                                  : options.noise_level;
   };
-  // PrimitiveEvaluator holds a reference: the primitives it evaluates must stay put.
-  std::vector<Primitive> stored(primitives.size());
-  std::vector<bool> has_primitive(primitives.size(), false);
+  // Each evaluator refers to its primitive in `primitives`, which outlives this call.
+  std::vector<std::optional<PrimitiveEvaluator>> evaluators(primitives.size());
   for (std::size_t l = 0; l < primitives.size(); ++l)
-    if (primitives[l]) {
-      stored[l] = *primitives[l];
-      has_primitive[l] = true;
-    }
-  std::vector<PrimitiveEvaluator> evaluators;
-  evaluators.reserve(stored.size());
-  for (const Primitive& primitive : stored)
-    evaluators.emplace_back(primitive);
+    if (primitives[l])
+      evaluators[l].emplace(*primitives[l]);
   double cap = 0, inv_two_sigma2 = 0; // the current pair's truncation and 1 / (2 sigma^2)
   const bool have_angles =
       options.normals && options.normals->size() == n && options.normal_sigma > 0;
@@ -78,11 +71,11 @@ smoothLabels(const PointData& data, const NeighbourGraph& graph,
       have_angles ? 1.0 / (2.0 * options.normal_sigma * options.normal_sigma) : 0.0;
   const auto dataCost = [&](PointIndex p, std::uint32_t l) {
     double d = cap, a = angle_cap;
-    if (l < has_primitive.size() && has_primitive[l]) {
+    if (l < evaluators.size() && evaluators[l]) {
       const Eigen::Vector3d& x = data.positions[p];
-      d = std::min(cap, evaluators[l].distance(x));
+      d = std::min(cap, evaluators[l]->distance(x));
       if (angles) {
-        const double c = std::abs(evaluators[l].normalAt(x).dot((*options.normals)[p]));
+        const double c = std::abs(evaluators[l]->normalAt(x).dot((*options.normals)[p]));
         a = std::min(angle_cap, std::acos(std::min(1.0, c)));
       }
     }
@@ -113,7 +106,7 @@ smoothLabels(const PointData& data, const NeighbourGraph& graph,
   std::vector<int> hops(n, -1);    // arcs from the pair's boundary, -1: not in the band
   std::vector<PointIndex> variables, band;
   std::vector<double> cost_a, cost_b;
-  std::vector<std::uint32_t> chosen;
+  std::vector<std::uint32_t> chosen, before; // per band point: its fixed label, its label
   for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
     // The points on each pair's boundary (a point with neighbours of two other labels is on
     // two boundaries), so that a pair's work is proportional to its boundary, not to the
@@ -173,12 +166,9 @@ smoothLabels(const PointData& data, const NeighbourGraph& graph,
       cost_a.clear();
       cost_b.clear();
       chosen.assign(band.size(), kUnlabelled);
-      const std::vector<std::uint32_t> before = [&] {
-        std::vector<std::uint32_t> v(band.size());
-        for (std::size_t i = 0; i < band.size(); ++i)
-          v[i] = labels[band[i]];
-        return v;
-      }();
+      before.resize(band.size());
+      for (std::size_t i = 0; i < band.size(); ++i)
+        before[i] = labels[band[i]];
       for (std::size_t i = 0; i < band.size(); ++i) {
         const PointIndex p = band[i];
         const double da = dataCost(p, a), db = dataCost(p, b);

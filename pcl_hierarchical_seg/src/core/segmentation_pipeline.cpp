@@ -462,18 +462,19 @@ smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
                         const SegmentFitOptions& fit, const SegmentationParameters& params,
                         double noise_level)
 {
+  const std::vector<Eigen::Vector3d>& normals =
+      geometry.measured_normals.empty() ? geometry.data.normals : geometry.measured_normals;
+  LabelSmoothingOptions options;
+  options.noise_level = noise_level;
+  options.arc_price = params.boundary_smoothing;
+  if (normals.size() == geometry.data.size())
+    options.normals = &normals;
   for (int round = 0; round < kSmoothingRounds; ++round) {
-    std::vector<std::optional<Primitive>> primitives(seg.segments.size());
-    LabelSmoothingOptions options;
-    options.noise_level = noise_level;
-    options.arc_price = params.boundary_smoothing;
-    const std::vector<Eigen::Vector3d>& normals =
-        geometry.measured_normals.empty() ? geometry.data.normals : geometry.measured_normals;
-    if (normals.size() == geometry.data.size()) {
-      options.normals = &normals;
+    // Each round on the last round's segments: their primitives, RMS and normals' spread.
+    if (options.normals)
       options.normal_sigma = normalSpread(geometry.data, normals, seg);
-    }
-    options.label_noise_levels.resize(seg.segments.size(), 0.0);
+    std::vector<std::optional<Primitive>> primitives(seg.segments.size());
+    options.label_noise_levels.assign(seg.segments.size(), 0.0);
     for (std::size_t s = 0; s < seg.segments.size(); ++s) {
       options.label_noise_levels[s] = seg.segments[s].relative_rms; // of a unit diagonal
       if (seg.segments[s].fit.ok())

@@ -9,23 +9,24 @@
 /// rounded_box at 0.2 % noise score 0.654 mIoU (its fillets near 0.69 at best). This pass
 /// relabels points by minimising, over the k-NN graph,
 ///
-///   E = sum_p [ min(d_l(p)^2, (c sigma)^2) / (2 sigma^2) + min(a_l(p)^2, (c tau)^2) / (2
-///   tau^2) ]
-///       + beta * #{arcs (p, q) : l_p != l_q}
+///   E = sum_p [ min(d_l(p)^2, (c sigma)^2) / (2 sigma^2)
+///             + min(a_l(p)^2, (c tau)^2) / (2 tau^2) ]
+///     + beta * #{arcs (p, q) : l_p != l_q}
 ///
 /// (a truncated Gaussian likelihood of each point's distance d to its label's primitive and,
 /// when point normals are given, of the angle a between the point's normal and the
 /// primitive's there; and a Potts price on every arc across a boundary). The angle is what
 /// tells the sides of a tangent join apart: the distance to the other face's primitive grows
 /// as the square of the distance from the tangent line, the angle to its normal linearly
-/// (rounded_box's fillets, 30k noisy points: 0.683 mIoU without the angle, 0.835 with it). by
-/// alpha-beta swap moves (Boykov, Veksler and Zabih, PAMI 2001): for each pair of adjacent
-/// labels in turn, the exact minimum over the pair's points near their common boundary, one
-/// minimum cut (Boost.Graph's Boykov-Kolmogorov max-flow). Islands of the other side's label
-/// pay beta for each of their arcs and go; the boundary goes where the sum of the evidence puts
-/// it. Local moves (iterated conditional modes) do much less: a misplaced boundary is a local
-/// minimum of E, since moving it by one point costs arcs and gains almost nothing
-/// (docs/SEGMENTATION.md).
+/// (rounded_box's fillets, 30k noisy points: 0.683 mIoU without the angle, 0.835 with it).
+///
+/// E is minimised by alpha-beta swap moves (Boykov, Veksler and Zabih, PAMI 2001): for each
+/// pair of adjacent labels in turn, the exact minimum over the pair's points near their
+/// common boundary, one minimum cut (Boost.Graph's Boykov-Kolmogorov max-flow). Islands of
+/// the other side's label pay beta for each of their arcs and go; the boundary goes where the
+/// sum of the evidence puts it. Local moves (iterated conditional modes) do much less: a
+/// misplaced boundary is a local minimum of E, since moving it by one point costs arcs and
+/// gains almost nothing (docs/SEGMENTATION.md).
 
 #include <pcl_hierarchical_seg/core/neighbour_graph.h>
 #include <pcl_hierarchical_seg/core/primitive.h>
@@ -40,9 +41,9 @@ struct LabelSmoothingOptions
 {
   /// sigma: the noise level (length units). <= 0: nothing is done.
   double noise_level = 0;
-  /// Optional, by label: each segment's own RMS residual. A pair's sigma is then the smaller
-  /// of the two and noise_level. On sparse noise-free clouds the measured noise level is the
-  /// sampling's curvature, not noise (Fit4CAD's 1,500-point clouds: 1.6 % of the diagonal),
+  /// Optional, by label: each segment's own RMS residual. A pair's sigma is then the larger
+  /// of its two, capped by noise_level. On sparse noise-free clouds the measured noise level is
+  /// the sampling's curvature, not noise (Fit4CAD's 1,500-point clouds: 1.6 % of the diagonal),
   /// and at that sigma the arcs' price outweighs exact distances: a segment whose primitive
   /// passes through its points keeps its boundary.
   std::vector<double> label_noise_levels;
