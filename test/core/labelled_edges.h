@@ -1,6 +1,7 @@
 #pragma once
 // Labelled samples of two faces meeting along an edge, for the tests of the boundary passes
 // (Algorithm 2, label smoothing).
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
 #include <pcl_hierarchical_seg/core/point_subset.h>
 
 #include <cmath>
@@ -11,6 +12,13 @@
 #include "primitive_sampling.h"
 
 namespace hps_test {
+
+/// U of the boundary tests: the symmetric graph of every point's 10 nearest neighbours.
+inline hps::NeighbourGraph
+tenNeighbourGraph(const std::vector<Eigen::Vector3d>& positions)
+{
+  return hps::symmetricKnnGraph(hps::bruteForceKnnTable(positions, 10), 10);
+}
 
 /// Points and the face each was sampled on.
 struct Roof

@@ -39,8 +39,7 @@ TEST(BoundaryRefinement, StraightensAJaggedBoundary)
 {
   std::mt19937_64 rng(101);
   Roof r = roof(rng, 800);
-  const hps::NeighbourGraph graph =
-      hps::symmetricKnnGraph(hps::bruteForceKnnTable(r.data.positions, 10), 10);
+  const hps::NeighbourGraph graph = tenNeighbourGraph(r.data.positions);
   // Jag the boundary: points within 0.15 of the ridge take the other side's label at random.
   std::vector<std::uint32_t> labels = r.truth;
   std::size_t wrong_before = 0;
@@ -69,8 +68,7 @@ TEST(BoundaryRefinement, SliversDissolveAndTheLocalVariantStaysLocal)
 {
   std::mt19937_64 rng(102);
   Roof r = roof(rng, 600);
-  const hps::NeighbourGraph graph =
-      hps::symmetricKnnGraph(hps::bruteForceKnnTable(r.data.positions, 10), 10);
+  const hps::NeighbourGraph graph = tenNeighbourGraph(r.data.positions);
   std::vector<std::uint32_t> labels = r.truth;
   // Two points of side 0 form their own cluster 2: no primitive fits them, so they dissolve.
   labels[0] = labels[1] = 2;
@@ -116,8 +114,7 @@ TEST(BoundaryRefinement, RidgePointsTieToTheLowerLabelWhateverTheScaleOrOrder)
       d.normals.push_back(r.data.normals[i]);
       labels.push_back(r.truth[i]);
     }
-    const hps::NeighbourGraph graph =
-        hps::symmetricKnnGraph(hps::bruteForceKnnTable(d.positions, 10), 10);
+    const hps::NeighbourGraph graph = tenNeighbourGraph(d.positions);
     hps::BoundaryRefinementOptions o;
     o.min_segment_points = 50;     // the 40 ridge points are a fragment
     o.tie_distance = 1e-9 * scale; // in length units
@@ -148,8 +145,7 @@ TEST(BoundaryRefinement, AMarginOfTheSegmentsNoiseKeepsANoisyFilletFromShrinking
 {
   std::mt19937_64 rng(104);
   const Roof edge = roundedEdge(rng, 0.5, 1.0, 0.01, 1500);
-  const hps::NeighbourGraph graph =
-      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  const hps::NeighbourGraph graph = tenNeighbourGraph(edge.data.positions);
   const auto wrongAfter = [&](std::vector<std::uint32_t> labels, double margin_factor) {
     hps::BoundaryRefinementOptions o;
     o.margin_factor = margin_factor;

@@ -69,8 +69,7 @@ TEST(LabelSmoothing, PlacesANoisyTangentBoundaryByItsNeighbourhood)
   constexpr double radius = 0.5, sigma = 0.01;
   const Roof edge = roundedEdge(rng, radius, 1.0, sigma, 1500);
   const auto primitives = roundedEdgePrimitives(radius);
-  const hps::NeighbourGraph graph =
-      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  const hps::NeighbourGraph graph = tenNeighbourGraph(edge.data.positions);
   const std::vector<std::uint32_t> nearest = nearestLabels(edge.data, primitives);
   std::vector<std::uint32_t> smoothed = nearest;
   hps::LabelSmoothingOptions options;
@@ -97,8 +96,7 @@ TEST(LabelSmoothing, NormalsSharpenATangentBoundary)
   constexpr double radius = 0.5, sigma = 0.01, tilt_deg = 3.0;
   const Roof edge = roundedEdge(rng, radius, 1.0, sigma, 1500);
   const auto primitives = roundedEdgePrimitives(radius);
-  const hps::NeighbourGraph graph =
-      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  const hps::NeighbourGraph graph = tenNeighbourGraph(edge.data.positions);
   std::normal_distribution<double> tilt(0.0, tilt_deg * kPi / 180.0);
   std::vector<Eigen::Vector3d> normals = edge.data.normals;
   for (Eigen::Vector3d& n : normals)
@@ -132,8 +130,7 @@ TEST(LabelSmoothing, LeavesExactBoundariesAndFarPointsAlone)
   std::mt19937_64 rng(212);
   constexpr double radius = 0.5;
   const Roof edge = roundedEdge(rng, radius, 1.0, 0.0, 1000);
-  const hps::NeighbourGraph graph =
-      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  const hps::NeighbourGraph graph = tenNeighbourGraph(edge.data.positions);
   std::vector<std::uint32_t> labels = edge.truth;
   hps::LabelSmoothingOptions options;
   options.noise_level = 0.002; // as a noisy cloud would measure it
@@ -163,8 +160,7 @@ TEST(LabelSmoothing, SameLabelsInAnyInputOrder)
     hps::PointData data;
     for (const std::size_t i : order)
       data.positions.push_back(edge.data.positions[i]);
-    const hps::NeighbourGraph graph =
-        hps::symmetricKnnGraph(hps::bruteForceKnnTable(data.positions, 10), 10);
+    const hps::NeighbourGraph graph = tenNeighbourGraph(data.positions);
     std::vector<std::uint32_t> labels = nearestLabels(data, primitives);
     hps::smoothLabels(data, graph, primitives, labels, options);
     std::vector<std::uint32_t> in_input_order(order.size());
@@ -184,8 +180,7 @@ TEST(LabelSmoothing, WithoutANoiseLevelOrAMatchingGraphNothingChanges)
   std::mt19937_64 rng(214);
   const Roof edge = roundedEdge(rng, 0.5, 1.0, 0.01, 300);
   const auto primitives = roundedEdgePrimitives(0.5);
-  const hps::NeighbourGraph graph =
-      hps::symmetricKnnGraph(hps::bruteForceKnnTable(edge.data.positions, 10), 10);
+  const hps::NeighbourGraph graph = tenNeighbourGraph(edge.data.positions);
   const std::vector<std::uint32_t> nearest = nearestLabels(edge.data, primitives);
   std::vector<std::uint32_t> labels = nearest;
   hps::LabelSmoothingOptions options; // noise_level 0
@@ -198,6 +193,15 @@ TEST(LabelSmoothing, WithoutANoiseLevelOrAMatchingGraphNothingChanges)
   // Unlabelled points neither move nor pull their neighbours.
   labels.assign(labels.size(), hps::kUnlabelled);
   EXPECT_EQ(hps::smoothLabels(edge.data, graph, primitives, labels, options).moved, 0u);
+  // Nor among labelled ones: every third point unlabelled stays so, and no labelled point
+  // loses its label, while the others' boundaries still move.
+  labels = nearest;
+  for (std::size_t p = 0; p < labels.size(); p += 3)
+    labels[p] = hps::kUnlabelled;
+  const std::vector<std::uint32_t> holed = labels;
+  EXPECT_GT(hps::smoothLabels(edge.data, graph, primitives, labels, options).moved, 0u);
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    EXPECT_EQ(labels[p] == hps::kUnlabelled, holed[p] == hps::kUnlabelled) << "point " << p;
 }
 
 // In the pipeline: a noisy part's tangent joins (rounded_box: six faces, twelve quarter
