@@ -48,6 +48,7 @@ merge_neighbours: true         # join adjacent segments one primitive explains
 refine_first_max_noise: 0      # run Algorithm 2 before the joins too below this noise level (0: never, 1: always)
 segment_cost: 20               # description-length price of a segment in nats (0: off)
 min_segment_points: 20         # smaller segments dissolve into their neighbours (0: keep all)
+profile_splits: true           # noisy clouds: split curved segments into the faces of their profile's straight pieces
 
 # Algorithm 2 and the reported primitives.
 refine: true                   # run Algorithm 2 on the cut segments

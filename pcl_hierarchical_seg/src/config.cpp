@@ -89,6 +89,8 @@ const Field kFields[] = {
     "description-length price of a segment in nats (0: off)" },
   { "min_segment_points", &P::min_segment_points,
     "smaller segments dissolve into their neighbours (0: keep all)" },
+  { "profile_splits", &P::profile_splits,
+    "noisy clouds: split curved segments into the faces of their profile's straight pieces" },
   { "refine", &P::refine, "run Algorithm 2 on the cut segments" },
   { "refinement_rounds", &P::refinement_rounds, "rounds of Algorithm 2 at most" },
   { "refinement_margin", &P::refinement_margin,

@@ -53,6 +53,7 @@ unusualParameters()
   p.spine_search = !p.spine_search;
   p.noise_level = 1e-3;
   p.merge_neighbours = !p.merge_neighbours;
+  p.profile_splits = !p.profile_splits;
   p.refine_first_max_noise = 3e-5;
   p.segment_cost = 3;
   p.min_segment_points = 5;

@@ -303,6 +303,19 @@ public:
   {
     return params_.boundary_smoothing;
   }
+  /// On noisy clouds, a cylinder, cone or torus segment is split into the two or three
+  /// faces of its profile's straight pieces (a bevel and its land, a countersink and its
+  /// bore) when they describe it better (core/segment_splitting.h; default on).
+  void
+  setProfileSplits(bool on)
+  {
+    params_.profile_splits = on;
+  }
+  bool
+  getProfileSplits() const
+  {
+    return params_.profile_splits;
+  }
   /// Segments with fewer points dissolve into their neighbours (0: keep all).
   void
   setMinSegmentPoints(std::size_t points)

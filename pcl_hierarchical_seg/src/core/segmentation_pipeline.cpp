@@ -6,6 +6,7 @@
 #include <pcl_hierarchical_seg/core/normal_sharpening.h>
 #include <pcl_hierarchical_seg/core/primitive_normals.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
+#include <pcl_hierarchical_seg/core/segment_splitting.h>
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/core/spatial_order.h>
 #include <pcl_hierarchical_seg/core/splat_weights.h>
@@ -507,6 +508,14 @@ smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
 
 } // namespace
 
+// The smallest part a profile split may leave, whatever min_segment_points: below about
+// two dozen points a part's fit is not worth the description length it saves.
+constexpr std::size_t kMinSplitPart = 24;
+// A profile split's parts must lie within this many *measured* noise levels (RMS) of their
+// primitives: on the generator's noisy parts they lie within 1.2, on a depth scan whose
+// preset noise level is three times the measured one the pieces of a warped face did not.
+constexpr double kSplitPartNoiseRatio = 1.5;
+
 Segmentation
 segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
             const SegmentationParameters& params, StageTimings* timings)
@@ -547,6 +556,18 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   const BoundaryRefinementOptions ro = refinementOptions(params);
   const auto refine = [&]() { refineBoundaries(geometry.data, geometry.graph, labels, ro); };
   const bool joins = params.cut == CutMethod::InlierTest && params.merge_neighbours;
+  // Profile splits on noisy clouds only: their cause is the noise (a bevel and its land
+  // within it of one cylinder); on clean clouds the cut separates such faces already, and
+  // on uneven clean ones the splits cost more than they gained (0.990 -> 0.989).
+  const bool splits = params.cut == CutMethod::InlierTest && params.profile_splits &&
+                      test.use_description_length && boundaryCutsApply(geometry, params);
+  ProfileSplitOptions split_options;
+  split_options.min_part_points =
+      std::max<std::size_t>(params.min_segment_points, kMinSplitPart);
+  split_options.max_part_rms = kSplitPartNoiseRatio * geometry.noise_level;
+  const auto splitOnProfiles = [&](std::vector<std::uint32_t>& l) {
+    return splitCompositeSegments(geometry.data, l, test, split_options);
+  };
   if (joins && test.noise_level < params.refine_first_max_noise) {
     // Straighten the boundaries first: a segment's neighbour's points on its border (the
     // early merges' legacy) would otherwise fail the union's inlier test.
@@ -556,6 +577,8 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   }
   if (joins)
     mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
+  if (splits)
+    splitOnProfiles(labels);
   t.cut += lap(clock);
   refine();
   forgetMovedNodes(cut_labels, labels, cut);
@@ -564,6 +587,18 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   t.fitting += lap(clock);
   if (params.boundary_smoothing > 0 && boundaryCutsApply(geometry, params)) {
     seg = smoothSegmentBoundaries(geometry, std::move(seg), fit, params, test.noise_level);
+    t.refinement += lap(clock);
+  }
+  if (splits) {
+    // The final segments again: the cuts leave them cleaner than the joins did, and a part
+    // found here keeps the two-line boundary (no refinement after: measured no better).
+    std::vector<std::uint32_t> split_labels = seg.labels;
+    if (splitOnProfiles(split_labels) > 0) {
+      std::vector<NodeId> nodes = nodesOf(seg);
+      nodes.resize(labelCount(split_labels), kNoNode);
+      forgetMovedNodes(seg.labels, split_labels, nodes);
+      seg = makeSegmentation(geometry.data, split_labels, fit, 1.0, nodes, params.threads);
+    }
     t.refinement += lap(clock);
   }
   return seg;

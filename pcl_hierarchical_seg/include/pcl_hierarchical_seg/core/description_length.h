@@ -14,6 +14,8 @@
 
 #include <pcl_hierarchical_seg/core/segmentation.h>
 
+#include <vector>
+
 namespace hps {
 
 struct DescriptionLengthOptions
@@ -26,6 +28,10 @@ struct DescriptionLengthOptions
   /// Fit on at most this many points (an even stride over the set).
   std::size_t fit_points = 1024;
   SegmentFitOptions fit;
+  /// The types the parts of a split may take (the whole: `fit.primitives`); a split that
+  /// claims a particular kind of pair (two faces of a profile's straight pieces) is judged
+  /// with only those kinds.
+  PrimitiveMask part_primitives = kAllPrimitives;
 };
 
 /// DL of `count` points of total weight `weight` with residual `residual` by a `type`.
@@ -39,6 +45,8 @@ struct SplitComparison
   /// DL of one primitive for each part; or, when the whole costs no more than the parts
   /// could at the least (their prices and parameters), that least, the parts not fitted.
   double parts = 0;
+  /// compareParts: the parts' primitives, when they were fitted (empty otherwise).
+  std::vector<PrimitiveFit> part_fits;
   bool
   splitIsBetter() const
   {
@@ -52,5 +60,11 @@ struct SplitComparison
 SplitComparison
 compareSplit(const PointData& data, const PointIndex* points, std::size_t count,
              std::size_t split, const DescriptionLengthOptions& options);
+
+/// The same for any number of parts: [0, breaks[0]), [breaks[0], breaks[1]), ...,
+/// [breaks.back(), count); `breaks` ascending, inside (0, count).
+SplitComparison
+compareParts(const PointData& data, const PointIndex* points, std::size_t count,
+             const std::vector<std::size_t>& breaks, const DescriptionLengthOptions& options);
 
 } // namespace hps
