@@ -506,8 +506,6 @@ smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
   return seg;
 }
 
-} // namespace
-
 // The smallest part a profile split may leave, whatever min_segment_points: below about
 // two dozen points a part's fit is not worth the description length it saves.
 constexpr std::size_t kMinSplitPart = 24;
@@ -515,6 +513,30 @@ constexpr std::size_t kMinSplitPart = 24;
 // primitives: on the generator's noisy parts they lie within 1.2, on a depth scan whose
 // preset noise level is three times the measured one the pieces of a warped face did not.
 constexpr double kSplitPartNoiseRatio = 1.5;
+
+// The final segments split along their profiles (segment_splitting.h), after the boundary
+// cuts: the segments are cleaner there than the joins leave them (splitting after the joins
+// as well: 30k 0.909, 100k 0.906, against 0.904 and 0.912 here alone, with more fragments on
+// the dense parts), and a part keeps its profile's boundary (Algorithm 2, or it and the cuts,
+// after the split measured no better).
+Segmentation
+splitSegmentsOnProfiles(const PointGeometry& geometry, Segmentation seg,
+                        const SegmentFitOptions& fit, const SegmentationParameters& params,
+                        const InlierTestOptions& test)
+{
+  ProfileSplitOptions options;
+  options.min_part_points = std::max<std::size_t>(params.min_segment_points, kMinSplitPart);
+  options.max_part_rms = kSplitPartNoiseRatio * geometry.noise_level;
+  std::vector<std::uint32_t> labels = seg.labels;
+  if (splitCompositeSegments(geometry.data, labels, test, options) == 0)
+    return seg;
+  std::vector<NodeId> nodes = nodesOf(seg);
+  nodes.resize(labelCount(labels), kNoNode);
+  forgetMovedNodes(seg.labels, labels, nodes);
+  return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads);
+}
+
+} // namespace
 
 Segmentation
 segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
@@ -556,18 +578,6 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   const BoundaryRefinementOptions ro = refinementOptions(params);
   const auto refine = [&]() { refineBoundaries(geometry.data, geometry.graph, labels, ro); };
   const bool joins = params.cut == CutMethod::InlierTest && params.merge_neighbours;
-  // Profile splits on noisy clouds only: their cause is the noise (a bevel and its land
-  // within it of one cylinder); on clean clouds the cut separates such faces already, and
-  // on uneven clean ones the splits cost more than they gained (0.990 -> 0.989).
-  const bool splits = params.cut == CutMethod::InlierTest && params.profile_splits &&
-                      test.use_description_length && boundaryCutsApply(geometry, params);
-  ProfileSplitOptions split_options;
-  split_options.min_part_points =
-      std::max<std::size_t>(params.min_segment_points, kMinSplitPart);
-  split_options.max_part_rms = kSplitPartNoiseRatio * geometry.noise_level;
-  const auto splitOnProfiles = [&](std::vector<std::uint32_t>& l) {
-    return splitCompositeSegments(geometry.data, l, test, split_options);
-  };
   if (joins && test.noise_level < params.refine_first_max_noise) {
     // Straighten the boundaries first: a segment's neighbour's points on its border (the
     // early merges' legacy) would otherwise fail the union's inlier test.
@@ -577,8 +587,6 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   }
   if (joins)
     mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
-  if (splits)
-    splitOnProfiles(labels);
   t.cut += lap(clock);
   refine();
   forgetMovedNodes(cut_labels, labels, cut);
@@ -589,16 +597,11 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
     seg = smoothSegmentBoundaries(geometry, std::move(seg), fit, params, test.noise_level);
     t.refinement += lap(clock);
   }
-  if (splits) {
-    // The final segments again: the cuts leave them cleaner than the joins did, and a part
-    // found here keeps the two-line boundary (no refinement after: measured no better).
-    std::vector<std::uint32_t> split_labels = seg.labels;
-    if (splitOnProfiles(split_labels) > 0) {
-      std::vector<NodeId> nodes = nodesOf(seg);
-      nodes.resize(labelCount(split_labels), kNoNode);
-      forgetMovedNodes(seg.labels, split_labels, nodes);
-      seg = makeSegmentation(geometry.data, split_labels, fit, 1.0, nodes, params.threads);
-    }
+  // Profile splits on noisy clouds only: their cause is the noise (a bevel and its land
+  // within it of one cylinder); on clean clouds the cut separates such faces already.
+  if (params.cut == CutMethod::InlierTest && params.profile_splits &&
+      test.use_description_length && boundaryCutsApply(geometry, params)) {
+    seg = splitSegmentsOnProfiles(geometry, std::move(seg), fit, params, test);
     t.refinement += lap(clock);
   }
   return seg;

@@ -142,9 +142,9 @@ struct SegmentationParameters
   std::size_t min_segment_points = 20;
   /// On a noisy cloud, split a cylinder, cone or torus segment into the two or three faces
   /// of the straight pieces of its profile when they describe it better
-  /// (segment_splitting.h), after the joins and again on the final segments; needs
-  /// segment_cost > 0 and the inlier-test cut. Measured on the generator's noisy parts:
-  /// 0.883 -> 0.908 mean mIoU (DECISIONS D47).
+  /// (segment_splitting.h), on the final segments; needs segment_cost > 0 and the
+  /// inlier-test cut. Measured on the generator's noisy parts: 0.883 -> 0.904 mean mIoU at
+  /// 30,000 points, 0.904 -> 0.912 at 100,000 (DECISIONS D47).
   bool profile_splits = true;
 
   // Algorithm 2 and the reported primitives.
