@@ -175,9 +175,18 @@ TEST(SegmentSplitting, ANoisyCountersinkComesApartIntoItsConeAndBore)
   std::vector<int> truth;
   const Sample s = countersink(0.02, truth);
   std::vector<std::uint32_t> labels = oneLabel(s.data.size());
-  EXPECT_GE(hps::splitCompositeSegments(s.data, labels, testOptions(0.02)), 1u);
+  std::vector<hps::PrimitiveMask> types;
+  EXPECT_GE(hps::splitCompositeSegments(s.data, labels, testOptions(0.02), {}, &types), 1u);
   EXPECT_GE(hps::labelCount(labels), 2u);
   EXPECT_GT(purity(labels, truth), 0.97);
+  // Each part is judged as a face of a straight profile piece: a cone band may not be
+  // refitted as the sphere a narrow band also fits, nor as the torus it came from.
+  ASSERT_EQ(types.size(), hps::labelCount(labels));
+  for (const hps::PrimitiveMask t : types) {
+    EXPECT_TRUE(t & hps::maskOf(hps::PrimitiveType::Cone));
+    EXPECT_FALSE(t & hps::maskOf(hps::PrimitiveType::Sphere));
+    EXPECT_FALSE(t & hps::maskOf(hps::PrimitiveType::Torus));
+  }
 }
 
 TEST(SegmentSplitting, ANoisyBevelComesApartFromItsLand)
@@ -203,8 +212,11 @@ TEST(SegmentSplitting, TrueCurvedFacesStayWhole)
   for (Sample& face : faces) {
     face.addNoise(0.02, rng);
     std::vector<std::uint32_t> labels = oneLabel(face.data.size());
-    EXPECT_EQ(hps::splitCompositeSegments(face.data, labels, testOptions(0.02)), 0u);
+    std::vector<hps::PrimitiveMask> types;
+    EXPECT_EQ(hps::splitCompositeSegments(face.data, labels, testOptions(0.02), {}, &types),
+              0u);
     EXPECT_EQ(labels, oneLabel(face.data.size()));
+    EXPECT_EQ(types, std::vector<hps::PrimitiveMask>(1, hps::kAllPrimitives));
   }
 }
 

@@ -371,8 +371,11 @@ bestProfileSplit(const PointData& data, const std::vector<PointIndex>& points,
 
 std::size_t
 splitCompositeSegments(const PointData& data, std::vector<std::uint32_t>& labels,
-                       const InlierTestOptions& options, const ProfileSplitOptions& split)
+                       const InlierTestOptions& options, const ProfileSplitOptions& split,
+                       std::vector<PrimitiveMask>* part_types)
 {
+  if (part_types)
+    part_types->assign(labelCount(labels), kAllPrimitives);
   if (!options.use_description_length)
     return 0;
   const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
@@ -409,6 +412,10 @@ splitCompositeSegments(const PointData& data, std::vector<std::uint32_t>& labels
     breaks.push_back(ordered.size());
     for (std::size_t part = 0; part + 1 < breaks.size(); ++part) {
       const std::uint32_t target = part == 0 ? label : next++;
+      if (part_types) {
+        part_types->resize(next, kAllPrimitives);
+        (*part_types)[target] = partTypesOf(fit.type());
+      }
       if (part > 0)
         members.emplace_back();
       std::vector<PointIndex>& mine = members[target];

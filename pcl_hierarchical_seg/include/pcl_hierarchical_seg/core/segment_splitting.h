@@ -90,8 +90,13 @@ struct ProfileSplitOptions
 /// 10 degrees or more and are explained within `max_part_rms`). New segments take fresh
 /// labels; returns how many segments were split. Does nothing unless the test uses the
 /// description length.
+/// \param part_types optional, per label afterwards: the types its primitive was judged
+///        as (a part: the straight types of the segment it came from), kAllPrimitives for a
+///        label that was not split. A narrow cone band that a sphere also explains stays a
+///        cone when refitted within them.
 std::size_t
 splitCompositeSegments(const PointData& data, std::vector<std::uint32_t>& labels,
-                       const InlierTestOptions& options, const ProfileSplitOptions& split = {});
+                       const InlierTestOptions& options, const ProfileSplitOptions& split = {},
+                       std::vector<PrimitiveMask>* part_types = nullptr);
 
 } // namespace hps
