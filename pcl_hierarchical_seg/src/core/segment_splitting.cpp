@@ -302,69 +302,87 @@ partsAreFaces(const PointData& data, const std::vector<PointIndex>& ordered,
   return true;
 }
 
-// The types the parts of a profile's straight pieces stand for, the whole's own type
-// excepted: planes along a cylinder's axis; planes, cylinders and cones about a revolution
-// axis. With the whole's type allowed too, true faces came apart into pieces of themselves
-// (noisy cup_socket's torus: 0.933 -> 0.859; a real depth scan's cylinder into two) and
-// noisy rounded_box fell from 0.813 to 0.780 with the noise bound of the parts.
-PrimitiveMask
-partTypesOf(PrimitiveType whole)
+// One way the segment may be several faces: its points along a profile, and the types its
+// straight pieces stand for.
+struct ProfileHypothesis
 {
-  const PrimitiveMask straight = maskOf(PrimitiveType::Plane) |
-                                 maskOf(PrimitiveType::Cylinder) | maskOf(PrimitiveType::Cone);
-  return whole == PrimitiveType::Cylinder ? maskOf(PrimitiveType::Plane)
-                                          : straight & ~maskOf(whole);
+  SegmentProfile profile;
+  PrimitiveMask part_types = 0;
+};
+
+// The hypothesis for a segment fitted as `whole`. About a cone's or torus's axis the
+// meridian's straight pieces are planes, cylinders and cones, the whole's own type left out:
+// with it true faces came apart into pieces of themselves (noisy cup_socket's torus: 0.933 ->
+// 0.859; a real depth scan's cylinder into two). Along a cylinder's axis the cross-section's
+// pieces are planes: the section is taken about the fitted axis and about the segment's
+// longest direction, the straighter of the two kept (under noise the fitted axis of a bevel
+// and its land need not follow their edge, while a strip of two faces is longest along it).
+// A cylinder's meridian too (a bore and its chamfer: a cylinder and a cone) split nothing at
+// 30,000 points and lowered the noisy parts at 100,000 from 0.912 to 0.909.
+ProfileHypothesis
+hypothesisOf(const PrimitiveFit& whole, const PointData& data,
+             const std::vector<PointIndex>& points, std::size_t min_part)
+{
+  ProfileHypothesis h;
+  if (const auto* cylinder = std::get_if<Cylinder>(&whole.primitive)) {
+    h.part_types = maskOf(PrimitiveType::Plane);
+    double straightest = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& axis : { cylinder->axis_dir, longestDirection(data, points) }) {
+      SegmentProfile candidate = crossSection(data, points, axis);
+      const double residual = bestTwoLineBreak(candidate, min_part).residual;
+      if (residual < straightest) {
+        straightest = residual;
+        h.profile = std::move(candidate);
+      }
+    }
+    return h;
+  }
+  const PrimitiveMask about_axis = maskOf(PrimitiveType::Plane) |
+                                   maskOf(PrimitiveType::Cylinder) |
+                                   maskOf(PrimitiveType::Cone);
+  h.profile = meridianProfile(whole.primitive, data, points);
+  h.part_types = static_cast<PrimitiveMask>(about_axis & ~maskOf(whole.type()));
+  return h;
 }
 
 // The profile split of `points` (fitted as `fit`) that describes them best: the breaks
-// into two or three parts (empty when neither beats the whole), `ordered` the points along
-// the profile.
+// into two or three parts (empty when none beats the whole), `ordered` the points along
+// the chosen profile and `part_types` the types its parts were judged as.
 std::vector<std::size_t>
 bestProfileSplit(const PointData& data, const std::vector<PointIndex>& points,
                  const PrimitiveFit& fit, const ProfileSplitOptions& options,
-                 const DescriptionLengthOptions& mdl, std::vector<PointIndex>& ordered)
+                 const DescriptionLengthOptions& mdl, std::vector<PointIndex>& ordered,
+                 PrimitiveMask& part_types)
 {
   const std::size_t min_part = options.min_part_points;
-  // A cylinder's section about its own axis, and about the segment's longest direction:
-  // under noise the fitted axis of a bevel and its land need not follow their edge, while
-  // a strip of two faces is longest along it. The straighter pair of pieces is tried.
-  SegmentProfile profile;
-  TwoLineBreak two;
-  if (const auto* cylinder = std::get_if<Cylinder>(&fit.primitive)) {
-    for (const Eigen::Vector3d& axis : { cylinder->axis_dir, longestDirection(data, points) }) {
-      SegmentProfile candidate = crossSection(data, points, axis);
-      const TwoLineBreak b = bestTwoLineBreak(candidate, min_part);
-      if (b.at > 0 && b.residual < two.residual) {
-        two = b;
-        profile = std::move(candidate);
-      }
-    }
-  } else {
-    profile = meridianProfile(fit.primitive, data, points);
-    two = bestTwoLineBreak(profile, min_part);
-  }
-  if (two.at == 0)
+  const ProfileHypothesis h = hypothesisOf(fit, data, points, min_part);
+  if (h.profile.order.size() != points.size())
     return {};
   ordered.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
-    ordered[i] = points[profile.order[i]];
+    ordered[i] = points[h.profile.order[i]];
+  part_types = h.part_types;
   DescriptionLengthOptions judge = mdl;
-  judge.part_primitives = partTypesOf(fit.type());
-  std::vector<std::size_t> best = { two.at };
-  SplitComparison c = compareParts(data, ordered.data(), ordered.size(), best, judge);
-  if (!partsAreFaces(data, ordered, best, c, options.max_part_rms))
-    c.parts = std::numeric_limits<double>::infinity();
-  const ThreeLineBreaks three = bestThreeLineBreaks(profile, min_part);
-  if (three.at[0] > 0) {
-    const std::vector<std::size_t> breaks = { three.at[0], three.at[1] };
-    const SplitComparison c3 =
-        compareParts(data, ordered.data(), ordered.size(), breaks, judge);
-    if (c3.parts < c.parts && partsAreFaces(data, ordered, breaks, c3, options.max_part_rms)) {
-      c = c3;
+  judge.part_primitives = h.part_types;
+  // Two pieces or three, whichever saves more nats (the whole and the parts are fitted on
+  // the same sample of the profile's order).
+  std::vector<std::size_t> best;
+  double best_saving = 0;
+  const auto consider = [&](const std::vector<std::size_t>& breaks) {
+    const SplitComparison c = compareParts(data, ordered.data(), ordered.size(), breaks, judge);
+    if (c.whole - c.parts > best_saving &&
+        partsAreFaces(data, ordered, breaks, c, options.max_part_rms)) {
+      best_saving = c.whole - c.parts;
       best = breaks;
     }
-  }
-  return c.splitIsBetter() ? best : std::vector<std::size_t>();
+  };
+  const TwoLineBreak two = bestTwoLineBreak(h.profile, min_part);
+  if (two.at > 0)
+    consider({ two.at });
+  const ThreeLineBreaks three = bestThreeLineBreaks(h.profile, min_part);
+  if (three.at[0] > 0)
+    consider({ three.at[0], three.at[1] });
+  return best;
 }
 
 } // namespace
@@ -404,7 +422,9 @@ splitCompositeSegments(const PointData& data, std::vector<std::uint32_t>& labels
         strided.empty() ? all : all.withIndices(strided.data(), strided.size()), mdl.fit);
     if (!fit.ok() || fit.type() == PrimitiveType::Plane || fit.type() == PrimitiveType::Sphere)
       continue;
-    std::vector<std::size_t> breaks = bestProfileSplit(data, points, fit, split, mdl, ordered);
+    PrimitiveMask judged = kAllPrimitives;
+    std::vector<std::size_t> breaks =
+        bestProfileSplit(data, points, fit, split, mdl, ordered, judged);
     if (breaks.empty())
       continue;
     // The first part keeps the label, each other takes a fresh one.
@@ -414,7 +434,7 @@ splitCompositeSegments(const PointData& data, std::vector<std::uint32_t>& labels
       const std::uint32_t target = part == 0 ? label : next++;
       if (part_types) {
         part_types->resize(next, kAllPrimitives);
-        (*part_types)[target] = partTypesOf(fit.type());
+        (*part_types)[target] = judged;
       }
       if (part > 0)
         members.emplace_back();
