@@ -97,7 +97,9 @@ INSTANTIATE_TEST_SUITE_P(Models, Invariance,
                                          std::make_tuple("nozzle", 0.0),
                                          std::make_tuple("plate_holes", 0.002),
                                          // the boundary cuts of noisy clouds at work
-                                         std::make_tuple("rounded_box", 0.002)),
+                                         std::make_tuple("rounded_box", 0.002),
+                                         // the profile splits at work (13 -> 15 segments)
+                                         std::make_tuple("v_block", 0.002)),
                          [](const testing::TestParamInfo<Invariance::ParamType>& info) {
                            return std::string(std::get<0>(info.param)) +
                                   (std::get<1>(info.param) > 0 ? "_noisy" : "_clean");
