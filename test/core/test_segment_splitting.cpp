@@ -254,3 +254,33 @@ TEST(SegmentSplitting, NothingSplitsWithoutTheDescriptionLength)
   EXPECT_EQ(hps::splitCompositeSegments(s.data, labels, o), 0u);
   EXPECT_EQ(labels, oneLabel(s.data.size()));
 }
+
+TEST(SegmentSplitting, APartIsRefittedWithinItsJudgedTypes)
+{
+  // makeSegmentation's types_of_label, which the pipeline passes the splits' part types:
+  // a noisy cone band fitted within {cone} is a cone, and a label the list does not reach,
+  // or whose types are empty, gets the free fit.
+  std::mt19937_64 rng(19);
+  const Pose pose = hps_test::randomPose(rng, 10);
+  Sample band =
+      hps_test::sampleCone(pose, hps_test::kPi / 4, 3.0, 3.6, 2 * hps_test::kPi, 600, rng);
+  band.addNoise(0.02, rng);
+  const std::vector<std::uint32_t> labels = oneLabel(band.data.size());
+  const hps::SegmentFitOptions free;
+  const hps::Segmentation within = hps::makeSegmentation(
+      band.data, labels, free, 1.0, {}, 1, { hps::maskOf(hps::PrimitiveType::Cone) });
+  ASSERT_EQ(within.segments.size(), 1u);
+  ASSERT_TRUE(within.segments[0].fit.ok());
+  EXPECT_EQ(within.segments[0].fit.type(), hps::PrimitiveType::Cone);
+  const hps::Segmentation unrestricted = hps::makeSegmentation(band.data, labels, free, 1.0);
+  // Freely the simplest type that explains the narrow band wins, a sphere: so the cone
+  // above is the restriction's doing.
+  EXPECT_NE(unrestricted.segments[0].fit.type(), hps::PrimitiveType::Cone);
+  for (const std::vector<hps::PrimitiveMask>& types :
+       { std::vector<hps::PrimitiveMask>(), std::vector<hps::PrimitiveMask>{ 0 } }) {
+    const hps::Segmentation other =
+        hps::makeSegmentation(band.data, labels, free, 1.0, {}, 1, types);
+    EXPECT_EQ(other.segments[0].fit.type(), unrestricted.segments[0].fit.type());
+    EXPECT_DOUBLE_EQ(other.segments[0].fit.residual, unrestricted.segments[0].fit.residual);
+  }
+}

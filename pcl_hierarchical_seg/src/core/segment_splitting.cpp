@@ -308,6 +308,7 @@ struct ProfileHypothesis
 {
   SegmentProfile profile;
   PrimitiveMask part_types = 0;
+  TwoLineBreak two; ///< the profile's best two pieces
 };
 
 // The hypothesis for a segment fitted as `whole`. About a cone's or torus's axis the
@@ -326,12 +327,11 @@ hypothesisOf(const PrimitiveFit& whole, const PointData& data,
   ProfileHypothesis h;
   if (const auto* cylinder = std::get_if<Cylinder>(&whole.primitive)) {
     h.part_types = maskOf(PrimitiveType::Plane);
-    double straightest = std::numeric_limits<double>::infinity();
     for (const Eigen::Vector3d& axis : { cylinder->axis_dir, longestDirection(data, points) }) {
       SegmentProfile candidate = crossSection(data, points, axis);
-      const double residual = bestTwoLineBreak(candidate, min_part).residual;
-      if (residual < straightest) {
-        straightest = residual;
+      const TwoLineBreak two = bestTwoLineBreak(candidate, min_part);
+      if (two.residual < h.two.residual) {
+        h.two = two;
         h.profile = std::move(candidate);
       }
     }
@@ -342,6 +342,7 @@ hypothesisOf(const PrimitiveFit& whole, const PointData& data,
                                    maskOf(PrimitiveType::Cone);
   h.profile = meridianProfile(whole.primitive, data, points);
   h.part_types = static_cast<PrimitiveMask>(about_axis & ~maskOf(whole.type()));
+  h.two = bestTwoLineBreak(h.profile, min_part);
   return h;
 }
 
@@ -364,24 +365,28 @@ bestProfileSplit(const PointData& data, const std::vector<PointIndex>& points,
   part_types = h.part_types;
   DescriptionLengthOptions judge = mdl;
   judge.part_primitives = h.part_types;
-  // Two pieces or three, whichever saves more nats (the whole and the parts are fitted on
-  // the same sample of the profile's order).
-  std::vector<std::size_t> best;
-  double best_saving = 0;
-  const auto consider = [&](const std::vector<std::size_t>& breaks) {
-    const SplitComparison c = compareParts(data, ordered.data(), ordered.size(), breaks, judge);
-    if (c.whole - c.parts > best_saving &&
-        partsAreFaces(data, ordered, breaks, c, options.max_part_rms)) {
-      best_saving = c.whole - c.parts;
-      best = breaks;
-    }
-  };
-  const TwoLineBreak two = bestTwoLineBreak(h.profile, min_part);
-  if (two.at > 0)
-    consider({ two.at });
+  // Two pieces or three, whichever saves more nats (the whole and every alternative's parts
+  // are fitted on one sample of the profile's order).
+  std::vector<std::vector<std::size_t>> alternatives;
+  if (h.two.at > 0)
+    alternatives.push_back({ h.two.at });
   const ThreeLineBreaks three = bestThreeLineBreaks(h.profile, min_part);
   if (three.at[0] > 0)
-    consider({ three.at[0], three.at[1] });
+    alternatives.push_back({ three.at[0], three.at[1] });
+  if (alternatives.empty())
+    return {};
+  const std::vector<SplitComparison> compared =
+      compareAlternatives(data, ordered.data(), ordered.size(), alternatives, judge);
+  std::vector<std::size_t> best;
+  double best_saving = 0;
+  for (std::size_t a = 0; a < alternatives.size(); ++a) {
+    const SplitComparison& c = compared[a];
+    if (c.whole - c.parts > best_saving &&
+        partsAreFaces(data, ordered, alternatives[a], c, options.max_part_rms)) {
+      best_saving = c.whole - c.parts;
+      best = alternatives[a];
+    }
+  }
   return best;
 }
 

@@ -104,7 +104,8 @@ labelCount(const std::vector<std::uint32_t>& labels)
 Segmentation
 makeSegmentation(const PointData& data, const std::vector<std::uint32_t>& labels,
                  const SegmentFitOptions& options, double bbox_diagonal,
-                 const std::vector<NodeId>& node_of_label, int threads)
+                 const std::vector<NodeId>& node_of_label, int threads,
+                 const std::vector<PrimitiveMask>& types_of_label)
 {
   const std::uint32_t label_count = labelCount(labels);
   std::vector<std::vector<PointIndex>> groups(label_count);
@@ -126,8 +127,11 @@ makeSegmentation(const PointData& data, const std::vector<std::uint32_t>& labels
   Segmentation out;
   out.labels.assign(labels.size(), kUnlabelled);
   out.segments.resize(order.size());
+  std::vector<PrimitiveMask> types(order.size(), options.primitives);
   for (std::size_t s = 0; s < order.size(); ++s) {
     Segment& seg = out.segments[s];
+    if (order[s] < types_of_label.size())
+      types[s] &= types_of_label[order[s]];
     seg.points = std::move(groups[order[s]]);
     if (order[s] < node_of_label.size())
       seg.node = node_of_label[order[s]];
@@ -140,7 +144,13 @@ makeSegmentation(const PointData& data, const std::vector<std::uint32_t>& labels
     Segment& seg = out.segments[s];
     const PointSubset subset = PointSubset::of(data, seg.points.data(), seg.points.size());
     seg.weight_sum = weightSum(subset);
-    seg.fit = fitSegment(subset, options);
+    if (types[s] != options.primitives && types[s] != 0) {
+      SegmentFitOptions within = options;
+      within.primitives = types[s];
+      seg.fit = fitSegment(subset, within);
+    }
+    if (!seg.fit.ok())
+      seg.fit = fitSegment(subset, options);
     if (seg.fit.ok() && seg.weight_sum > 0 && bbox_diagonal > 0)
       seg.relative_rms = std::sqrt(seg.fit.residual / seg.weight_sum) / bbox_diagonal;
   }

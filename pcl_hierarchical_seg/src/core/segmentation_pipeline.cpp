@@ -534,24 +534,10 @@ splitSegmentsOnProfiles(const PointGeometry& geometry, Segmentation seg,
   std::vector<NodeId> nodes = nodesOf(seg);
   nodes.resize(labelCount(labels), kNoNode);
   forgetMovedNodes(seg.labels, labels, nodes);
-  Segmentation out = makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads);
-  // The parts refitted within the types they were judged as: fitted freely, the countersinks'
-  // cone bands came out as spheres (the simplest type that explains a narrow band; type
-  // accuracy of the ten weak noisy parts 0.939 -> 0.947, the same labels).
-  for (Segment& s : out.segments) {
-    const PrimitiveMask types = part_types[labels[s.points.front()]];
-    if (types == kAllPrimitives || (fit.primitives & types) == 0)
-      continue;
-    SegmentFitOptions within = fit;
-    within.primitives &= types;
-    const PrimitiveFit refit =
-        fitSegment(PointSubset::of(geometry.data, s.points.data(), s.points.size()), within);
-    if (refit.ok() && s.weight_sum > 0) {
-      s.fit = refit;
-      s.relative_rms = std::sqrt(refit.residual / s.weight_sum);
-    }
-  }
-  return out;
+  // The parts are fitted within the types they were judged as: fitted freely, the
+  // countersinks' cone bands came out as spheres (the simplest type that explains a narrow
+  // band; type accuracy of the ten weak noisy parts 0.938 -> 0.947, the same labels).
+  return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, part_types);
 }
 
 } // namespace
@@ -618,7 +604,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   // Profile splits on noisy clouds only: their cause is the noise (a bevel and its land
   // within it of one cylinder); on clean clouds the cut separates such faces already.
   if (params.cut == CutMethod::InlierTest && params.profile_splits &&
-      test.use_description_length && boundaryCutsApply(geometry, params)) {
+      boundaryCutsApply(geometry, params)) {
     seg = splitSegmentsOnProfiles(geometry, std::move(seg), fit, params, test);
     t.refinement += lap(clock);
   }

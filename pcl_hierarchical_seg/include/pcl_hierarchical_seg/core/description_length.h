@@ -67,4 +67,11 @@ SplitComparison
 compareParts(const PointData& data, const PointIndex* points, std::size_t count,
              const std::vector<std::size_t>& breaks, const DescriptionLengthOptions& options);
 
+/// compareParts for several ways to cut the same points, each `alternatives[i]` a list of
+/// breaks as there: one sample and one fit of the whole for all of them.
+std::vector<SplitComparison>
+compareAlternatives(const PointData& data, const PointIndex* points, std::size_t count,
+                    const std::vector<std::vector<std::size_t>>& alternatives,
+                    const DescriptionLengthOptions& options);
+
 } // namespace hps

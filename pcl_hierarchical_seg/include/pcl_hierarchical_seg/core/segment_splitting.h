@@ -11,9 +11,10 @@
 /// cone's or torus's axis its meridian (distance from the axis, height along it). Two faces
 /// of the kinds that share the axis (planes along a cylinder; cylinders, cones and planes
 /// about a revolution axis) are two straight pieces of that profile, met at a break the
-/// profile's order puts between them. The best break of two straight lines is found
-/// exactly from prefix moments of the ordered profile, and the split is kept when its two
-/// parts' primitives describe the points better than the one (compareSplit).
+/// profile's order puts between them (three for a groove's wall, floor and wall). The best
+/// two pieces are found exactly from prefix moments of the ordered profile, the best three on
+/// a grid, and a split is kept when its parts' primitives describe the points better than
+/// the one (compareAlternatives), meet at creases and lie within the noise.
 
 #include <pcl_hierarchical_seg/core/inlier_test.h>
 

@@ -59,10 +59,14 @@ fitSegment(const PointSubset& points, const SegmentFitOptions& options);
 /// the one holding the smallest point index), and fits each (in parallel). Labels equal to
 /// kUnlabelled stay so.
 /// \param node_of_label optional tree node per input label (empty: none).
+/// \param types_of_label optional types per input label its primitive is fitted within
+///        (intersected with options.primitives; a label beyond it, or whose types fit
+///        nothing, is fitted with options.primitives alone).
 Segmentation
 makeSegmentation(const PointData& data, const std::vector<std::uint32_t>& labels,
                  const SegmentFitOptions& options, double bbox_diagonal,
-                 const std::vector<NodeId>& node_of_label = {}, int threads = 0);
+                 const std::vector<NodeId>& node_of_label = {}, int threads = 0,
+                 const std::vector<PrimitiveMask>& types_of_label = {});
 
 /// Renumbers a segmentation's points: point p becomes input_index[p] (a permutation), the
 /// labels follow and each segment's points are sorted again. Segments keep their order.
