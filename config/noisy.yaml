@@ -10,6 +10,7 @@
 k_graph: 10                    # neighbours of the connectivity graph U
 k_normals: 40                  # neighbours for normals and curvatures (20 clean, 40 noisy)
 k_normals_wide: 40             # off here: not above k_normals
+normal_spread_ratio: 0.2        # dense noisy clouds: one round of spread normals per this noise-to-spacing ratio (0: off)
 normal_weighting: gaussian_per_point  # uniform | gaussian_per_point | gaussian_global
 splat_weights: false           # weight points by splat area (uneven sampling, section 4)
 sharpen_normals: true          # keep normals from blurring across sharp edges

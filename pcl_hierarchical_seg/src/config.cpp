@@ -39,6 +39,9 @@ const Field kFields[] = {
   { "k_normals", &P::k_normals, "neighbours for normals and curvatures (20 clean, 40 noisy)" },
   { "k_normals_wide", &P::k_normals_wide,
     "noisy clouds: neighbours of a wider normal where as planar (0: off)" },
+  { "normal_spread_ratio", &P::normal_spread_ratio,
+    "dense noisy clouds: one round of spread normals per this noise-to-spacing ratio (0: "
+    "off)" },
   { "normal_weighting", &P::normal_weighting,
     "PCA weights: uniform | gaussian_per_point | gaussian_global" },
   { "splat_weights", &P::splat_weights, "weight points by splat area (uneven sampling)" },

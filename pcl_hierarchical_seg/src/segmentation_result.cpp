@@ -58,8 +58,10 @@ sameGeometryParameters(const hps::SegmentationParameters& a,
   if (a.primitive_normal_passes > 0 || b.primitive_normal_passes > 0)
     return sameProvisionalParameters(a, b);
   return a.k_graph == b.k_graph && a.k_normals == b.k_normals &&
-         a.k_normals_wide == b.k_normals_wide && a.normal_weighting == b.normal_weighting &&
-         a.splat_weights == b.splat_weights && a.sharpen_normals == b.sharpen_normals;
+         a.k_normals_wide == b.k_normals_wide &&
+         a.normal_spread_ratio == b.normal_spread_ratio &&
+         a.normal_weighting == b.normal_weighting && a.splat_weights == b.splat_weights &&
+         a.sharpen_normals == b.sharpen_normals;
 }
 
 void

@@ -37,6 +37,7 @@ geometriesOf(const std::vector<Eigen::Vector3d>& positions)
   hps::SegmentationParameters off, on;
   off.k_normals_wide = 0;
   on.k_normals_wide = 40;
+  off.normal_spread_ratio = on.normal_spread_ratio = 0; // the wide normals alone
   return { framedGeometry(positions, off), framedGeometry(positions, on) };
 }
 
@@ -80,6 +81,9 @@ TEST(WideNormals, ADenseNoisyPartKeepsItsHoleWalls)
   // The normals alone, without the boundary cuts after Algorithm 2 (with them: 0.734 in 20
   // segments against 0.869 in 10).
   off.boundary_smoothing = on.boundary_smoothing = 0;
+  // The wide normals alone: at 100,000 points plate_holes' noise is 0.35 of its spacing, where
+  // the spread normals (normal_spread_ratio) take over from them.
+  off.normal_spread_ratio = on.normal_spread_ratio = 0;
   const hps_test::TwoRuns r = hps_test::runBoth(m, off, on);
   const std::size_t truth = m.patches.size();
   std::printf("[plate_holes, 100k, 0.2 %% noise] %zu true segments; k 20 normals: %zu "

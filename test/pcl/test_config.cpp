@@ -26,6 +26,7 @@ unusualParameters()
   p.k_graph = 7;
   p.k_normals = 33;
   p.k_normals_wide = 50;
+  p.normal_spread_ratio = 0.45;
   p.normal_weighting = NormalWeighting::GaussianGlobal;
   p.splat_weights = !p.splat_weights;
   p.sharpen_normals = !p.sharpen_normals;

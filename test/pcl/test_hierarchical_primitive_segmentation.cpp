@@ -466,10 +466,15 @@ TEST(HierarchicalPrimitiveSegmentation, ReCutReusesTheTree)
   seg.extract(second);
   EXPECT_EQ(seg.getGeometryComputationCount(), 5u);
   EXPECT_EQ(seg.getTreeBuildCount(), 6u);
+  seg.setNormalSpreadRatio(0.45);
+  EXPECT_EQ(seg.getNormalSpreadRatio(), 0.45);
+  seg.extract(second);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 6u);
+  EXPECT_EQ(seg.getTreeBuildCount(), 7u);
   // So does a new cloud, even the same object.
   seg.setInputCloud(cloud);
   seg.extract(second);
-  EXPECT_EQ(seg.getGeometryComputationCount(), 6u);
+  EXPECT_EQ(seg.getGeometryComputationCount(), 7u);
 }
 
 TEST(HierarchicalPrimitiveSegmentation, RefusesBadInputWithoutCrashing)

@@ -156,6 +156,19 @@ public:
   {
     return params_.k_normals_wide;
   }
+  /// Dense noisy clouds: one round of spread normals per this noise-to-spacing ratio
+  /// (0: off; hps::SegmentationParameters::normal_spread_ratio).
+  void
+  setNormalSpreadRatio(double ratio)
+  {
+    setParameter(&hps::SegmentationParameters::normal_spread_ratio, ratio,
+                 "setNormalSpreadRatio");
+  }
+  double
+  getNormalSpreadRatio() const
+  {
+    return params_.normal_spread_ratio;
+  }
   /// Relative RMS threshold of the two epsilon cuts (paper: 0.01 of the diagonal).
   void
   setEpsilon(double epsilon)

@@ -60,6 +60,8 @@ validateParameters(const SegmentationParameters& p)
     fail("k_graph must be >= 1");
   if (p.k_normals < 3)
     fail("k_normals must be >= 3");
+  if (!(p.normal_spread_ratio >= 0) || !std::isfinite(p.normal_spread_ratio))
+    fail("normal_spread_ratio must be finite and >= 0");
   if (p.primitives == 0 || (p.primitives & ~kAllPrimitives))
     fail("primitives must enable at least one of the five types");
   if (!(p.cost_floor >= 0))
@@ -163,6 +165,14 @@ subsampledProvisionalSegmentation(const PointGeometry& g, const GeometrySubsampl
 
 } // namespace
 
+int
+spreadRounds(double noise, double spacing, double ratio)
+{
+  if (!(ratio > 0) || !(spacing > 0) || !(noise >= 2 * ratio * spacing))
+    return 0;
+  return static_cast<int>(std::min(kMaxSpreadRounds, std::floor(noise / (ratio * spacing))));
+}
+
 PointGeometry
 computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                      const NormalisedFrame& frame, const KnnTable& table,
@@ -190,25 +200,45 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   NormalEstimate estimate = estimateNormals(g.data.positions, table, np);
   g.graph = symmetricKnnGraph(table, table.columnsFor(params.k_graph));
   g.spacing = medianNeighbourDistance(table, params.k_graph);
-  // The noise level of the PCA normals, measured once for the wide normals and sharpening.
+  // The noise level of the PCA normals, measured once for the wide or spread normals and
+  // sharpening.
   double pca_noise = -1;
-  if (!input_normals && params.k_normals_wide > np.k && params.k_normals_wide < n) {
-    // Under noise a k_normals neighbourhood is too small to average it out (the denser the
-    // cloud, the smaller the neighbourhood and the noisier the normal), but a wide one
-    // blurs edges and curvature: a point takes the wide normal only where the wide
-    // neighbourhood is as planar as its own. Only on noisy clouds: on clean ones the wide
-    // normal changed segmentations it could not improve (cup_socket 1.000 -> 0.929).
-    pca_noise =
-        noiseLevel(quadricResiduals(g.data.positions, estimate.normals, table,
-                                    table.columnsFor(params.k_normals), params.threads));
-    if (pca_noise > kWideNormalsMinNoise * g.spacing) {
-      const KnnTable wide =
+  bool noise_measured = false; // g.quadric_residuals and g.noise_level are set
+  const bool wide = params.k_normals_wide > np.k && params.k_normals_wide < n;
+  if (!input_normals && (wide || params.normal_spread_ratio > 0)) {
+    std::vector<double> pca_residuals =
+        quadricResiduals(g.data.positions, estimate.normals, table,
+                         table.columnsFor(params.k_normals), params.threads);
+    pca_noise = noiseLevel(pca_residuals);
+    const double cloud_noise =
+        params.normal_spread_ratio > 0
+            ? denseNoiseLevel(g.data.positions, estimate.normals, pca_noise, g.spacing,
+                              table.columnsFor(params.k_normals),
+                              table.columnsFor(params.k_graph), params.threads)
+            : pca_noise;
+    const int hops = spreadRounds(cloud_noise, g.spacing, params.normal_spread_ratio);
+    if (hops >= 2) {
+      // The cloud's noise level is the PCA normals' (measured on a subsample where the
+      // cloud is dense): measured with the spread normals it came out lower, 1.67e-3 for
+      // 2.0e-3 on noisy stepped_shaft at 1,000,000 points, and the tolerances with it.
+      g.quadric_residuals = std::move(pca_residuals);
+      g.noise_level = cloud_noise;
+      noise_measured = true;
+      pca_noise = g.noise_level;
+      spreadNormals(g.data.positions, table, np, hops, estimate);
+    } else if (wide && pca_noise > kWideNormalsMinNoise * g.spacing) {
+      // Under noise a k_normals neighbourhood is too small to average it out (the denser the
+      // cloud, the smaller the neighbourhood and the noisier the normal), but a wide one
+      // blurs edges and curvature: a point takes the wide normal only where the wide
+      // neighbourhood is as planar as its own. Only on noisy clouds: on clean ones the wide
+      // normal changed segmentations it could not improve (cup_socket 1.000 -> 0.929).
+      const KnnTable wide_table =
           wide_search
               ? wide_search(params.k_normals_wide)
               : computeKnnTable(g.data.positions, params.k_normals_wide, params.threads);
       NormalEstimationParams wp = np;
       wp.k_wide = params.k_normals_wide;
-      widenNormals(g.data.positions, wide, wp, estimate);
+      widenNormals(g.data.positions, wide_table, wp, estimate);
       pca_noise = -1; // other normals, another noise level
     }
   }
@@ -243,15 +273,17 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
     t.orientation += lap(clock);
   }
 
-  g.quadric_residuals = quadricResiduals(g.data.positions, g.data.normals, table,
-                                         table.columnsFor(params.k_normals), params.threads);
-  g.noise_level = noiseLevel(g.quadric_residuals);
-  // On a dense noisy cloud the k_normals neighbourhoods are too small for the noise and the
-  // quadrics follow it: measured again on a subsample sparse enough (at 300,000 points with
-  // 0.2 % noise a single plane fell into 1,041 segments at half the true level).
-  g.noise_level = denseNoiseLevel(g.data.positions, g.data.normals, g.noise_level, g.spacing,
-                                  table.columnsFor(params.k_normals),
-                                  table.columnsFor(params.k_graph), params.threads);
+  if (!noise_measured) {
+    g.quadric_residuals = quadricResiduals(g.data.positions, g.data.normals, table,
+                                           table.columnsFor(params.k_normals), params.threads);
+    g.noise_level = noiseLevel(g.quadric_residuals);
+    // On a dense noisy cloud the k_normals neighbourhoods are too small for the noise and the
+    // quadrics follow it: measured again on a subsample sparse enough (at 300,000 points
+    // with 0.2 % noise a single plane fell into 1,041 segments at half the true level).
+    g.noise_level = denseNoiseLevel(g.data.positions, g.data.normals, g.noise_level, g.spacing,
+                                    table.columnsFor(params.k_normals),
+                                    table.columnsFor(params.k_graph), params.threads);
+  }
 
   CurvatureEstimationParams cp;
   cp.k = table.columnsFor(params.k_normals);

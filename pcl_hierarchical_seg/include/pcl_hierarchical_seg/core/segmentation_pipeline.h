@@ -54,6 +54,20 @@ constexpr double kWideNormalsMinNoise = 0.15;
 /// smaller subsample turned the table into a cylinder (DECISIONS D45).
 constexpr double kCleanNoiseRatio = 0.02;
 
+/// The most rounds of spreadNormals a cloud takes (about 10 at 2,200,000 points with 0.2 %
+/// noise): each costs N k additions, and the neighbourhood grows with them.
+constexpr double kMaxSpreadRounds = 32;
+
+/// Rounds of spreadNormals for a cloud whose noise level is `noise` at point spacing
+/// `spacing`: one per `ratio` of their ratio, floor(noise / (ratio spacing)), at most
+/// kMaxSpreadRounds; 0 where that is under 2 (the PCA normals or the wide ones stand) or
+/// ratio is 0. The tilt of a plane fitted under noise falls as its neighbourhood's radius and
+/// the root of its point count grow, and both grow with the rounds, so the rounds follow the
+/// noise-to-spacing ratio (with 0.2 % noise: 0.34 at 100,000 points, 0.6 at 300,000, 1.0 at
+/// 1,000,000).
+int
+spreadRounds(double noise, double spacing, double ratio);
+
 /// Every parameter of the method, with the paper's defaults where it has one.
 struct SegmentationParameters
 {
@@ -66,6 +80,13 @@ struct SegmentationParameters
   /// noise the k_normals normals shatter faces (docs/SEGMENTATION.md). 0, or not above
   /// k_normals: off.
   std::size_t k_normals_wide = 40;
+  /// Dense noisy clouds: where the noise measured on the PCA normals is at least twice this
+  /// fraction of the point spacing, every normal is that of its neighbourhood spread over
+  /// spreadRounds() rounds of the k_normals table (spreadNormals, normal_estimation.h) instead
+  /// of the wide normals, and the cloud's noise level stays the PCA normals': with 0.2 % noise
+  /// at 300,000 points twenty neighbours' normals are 24 degrees off the truth (median) and
+  /// forty's 18 (docs/SEGMENTATION.md "Spread normals on dense noisy clouds"). 0: off.
+  double normal_spread_ratio = 0.2;
   NormalWeighting normal_weighting = NormalWeighting::GaussianPerPoint;
   bool splat_weights = false; ///< weight points by splat area, for uneven sampling (section 4)
   /// Keep estimated normals from blurring across sharp edges (normal_sharpening.h).
