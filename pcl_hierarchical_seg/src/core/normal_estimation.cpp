@@ -172,21 +172,22 @@ struct PlaneMoments
 
 std::size_t
 spreadNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& table,
-              const NormalEstimationParams& params, int hops, NormalEstimate& estimate)
+              const NormalEstimationParams& params, int rounds, NormalEstimate& estimate)
 {
   requireTableOf(table, positions, "spreadNormals");
   const std::size_t n = positions.size();
   if (estimate.normals.size() != n)
     throw std::invalid_argument("spreadNormals: the estimate is not of these points");
-  if (n <= 1 || hops < 1)
+  if (n <= 1 || rounds < 1)
     return 0;
   const std::size_t k = table.columnsFor(params.k);
   // Raw moments about the frame's origin: the positions are near it (unit diagonal), so the
-  // centred covariance loses about 1e-16 / spacing^2 of its value, far below the noise.
+  // centred covariance of a bump of radius r loses about 1e-16 / r^2 of its value to
+  // cancellation, far below the noise.
   std::vector<PlaneMoments> current(n), next(n);
   for (std::size_t i = 0; i < n; ++i)
     current[i] = PlaneMoments::of(positions[i]);
-  for (int h = 0; h < hops; ++h) {
+  for (int round = 0; round < rounds; ++round) {
     countInParallel(n, params.threads, [&](std::size_t i) {
       PlaneMoments m = current[i];
       const PointIndex* row = table.row(i);

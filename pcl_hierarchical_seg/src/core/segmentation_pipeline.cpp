@@ -216,8 +216,8 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                               table.columnsFor(params.k_normals),
                               table.columnsFor(params.k_graph), params.threads)
             : pca_noise;
-    const int hops = spreadRounds(cloud_noise, g.spacing, params.normal_spread_ratio);
-    if (hops >= 2) {
+    const int rounds = spreadRounds(cloud_noise, g.spacing, params.normal_spread_ratio);
+    if (rounds >= 2) {
       // The cloud's noise level is the PCA normals' (measured on a subsample where the
       // cloud is dense): measured with the spread normals it came out lower, 1.67e-3 for
       // 2.0e-3 on noisy stepped_shaft at 1,000,000 points, and the tolerances with it.
@@ -225,7 +225,7 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
       g.noise_level = cloud_noise;
       noise_measured = true;
       pca_noise = g.noise_level;
-      spreadNormals(g.data.positions, table, np, hops, estimate);
+      spreadNormals(g.data.positions, table, np, rounds, estimate);
     } else if (wide && pca_noise > kWideNormalsMinNoise * g.spacing) {
       // Under noise a k_normals neighbourhood is too small to average it out (the denser the
       // cloud, the smaller the neighbourhood and the noisier the normal), but a wide one

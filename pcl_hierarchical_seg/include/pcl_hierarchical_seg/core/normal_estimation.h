@@ -81,20 +81,21 @@ widenNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& wide
              const NormalEstimationParams& params, NormalEstimate& estimate);
 
 /// Gives every point of `estimate` the normal of a neighbourhood grown over the k-NN table
-/// instead of searched: `hops` rounds in which each point's plane moments (weight, sum,
+/// instead of searched: `rounds` rounds in which each point's plane moments (weight, sum,
 /// second moments) become the sum of its own and its params.k neighbours'. After h rounds a
 /// point reached in h arcs or fewer counts once for each such path: a bump a few
 /// neighbourhoods wide, centred on the point, with no second search and N k additions a
 /// round. For dense noisy clouds, where k neighbours are too few against the noise (their
 /// radius shrinks with the spacing, the noise does not): the tilt of a plane fitted under
-/// noise sigma to points spread over radius r falls as sigma / r and as one over the root of
-/// their number, and both grow with the rounds. Weights are uniform (plain PCA of the bump);
+/// noise sigma to m points spread over radius r is about sigma / (r sqrt(m)), and both r and
+/// m grow with the rounds. One round is the plain PCA of the k-neighbourhood; weights are
+/// uniform;
 /// the plane residuals stay the k-neighbourhood's. A point whose bump spans no plane keeps
 /// its normal.
 /// \return how many normals were replaced. \throws std::invalid_argument when the table or
 ///         the estimate is not of `positions`, or the table has too few columns.
 std::size_t
 spreadNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& table,
-              const NormalEstimationParams& params, int hops, NormalEstimate& estimate);
+              const NormalEstimationParams& params, int rounds, NormalEstimate& estimate);
 
 } // namespace hps

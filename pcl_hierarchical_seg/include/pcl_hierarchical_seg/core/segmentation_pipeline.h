@@ -54,8 +54,8 @@ constexpr double kWideNormalsMinNoise = 0.15;
 /// smaller subsample turned the table into a cylinder (DECISIONS D45).
 constexpr double kCleanNoiseRatio = 0.02;
 
-/// The most rounds of spreadNormals a cloud takes (about 10 at 2,200,000 points with 0.2 %
-/// noise): each costs N k additions, and the neighbourhood grows with them.
+/// The most rounds of spreadNormals a cloud takes (4 at 1,000,000 points with 0.2 % noise):
+/// each costs N k additions, and the neighbourhood grows with them.
 constexpr double kMaxSpreadRounds = 32;
 
 /// Rounds of spreadNormals for a cloud whose noise level is `noise` at point spacing
