@@ -53,17 +53,29 @@ PlaneMoments::ofPoint(const Eigen::Vector3d& p, double w, const Eigen::Vector3d&
 PlaneMoments
 PlaneMoments::merged(const PlaneMoments& o) const
 {
+  PlaneMoments m = *this;
+  m.absorb(o);
+  return m;
+}
+
+void
+PlaneMoments::absorb(const PlaneMoments& o)
+{
   // Shift the other's moments to this reference: with t = o.reference - reference,
   // sum w (p - r)(p - r)^T = S2 + S1 t^T + t S1^T + W t t^T. t is about the clusters' size,
   // so nothing cancels.
   const Eigen::Vector3d t = o.reference - reference;
-  PlaneMoments m = *this;
-  m.weight += o.weight;
-  m.first += o.first + o.weight * t;
-  m.second += o.second + o.first * t.transpose() + t * o.first.transpose() +
-              o.weight * t * t.transpose();
-  m.normals += o.normals;
-  return m;
+  weight += o.weight;
+  first += o.first + o.weight * t;
+  second += o.second + o.first * t.transpose() + t * o.first.transpose() +
+            o.weight * t * t.transpose();
+  normals += o.normals;
+}
+
+Eigen::Matrix3d
+PlaneMoments::scatter() const
+{
+  return second - first * first.transpose() / weight;
 }
 
 double
@@ -71,7 +83,7 @@ PlaneMoments::planeResidual() const
 {
   if (!(weight > 0))
     return 0;
-  const Eigen::Matrix3d cov = second - first * first.transpose() / weight;
+  const Eigen::Matrix3d cov = scatter();
   // Closed form: only the least eigenvalue is needed, and its absolute error (~1e-16 of the
   // largest) is far below any cost floor.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
@@ -86,7 +98,7 @@ PlaneMoments::planeResidual(double normal_weight) const
     return planeResidual();
   if (!(weight > 0))
     return 0;
-  const Eigen::Matrix3d cov = second - first * first.transpose() / weight;
+  const Eigen::Matrix3d cov = scatter();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov);
   const Eigen::Vector3d n = eig.eigenvectors().col(0);

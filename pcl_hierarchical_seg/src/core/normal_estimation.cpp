@@ -1,3 +1,4 @@
+#include <pcl_hierarchical_seg/core/cluster_statistics.h>
 #include <pcl_hierarchical_seg/core/linear_algebra.h>
 #include <pcl_hierarchical_seg/core/normal_estimation.h>
 
@@ -128,48 +129,6 @@ widenNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& wide
   });
 }
 
-namespace {
-/// The plane moments of a weighted point set: weight, first and second moments.
-struct PlaneMoments
-{
-  double w = 0;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-
-  static PlaneMoments
-  of(const Eigen::Vector3d& p)
-  {
-    PlaneMoments m;
-    m.w = 1;
-    m.sum = p;
-    m.xx = p.x() * p.x(), m.xy = p.x() * p.y(), m.xz = p.x() * p.z();
-    m.yy = p.y() * p.y(), m.yz = p.y() * p.z(), m.zz = p.z() * p.z();
-    return m;
-  }
-  void
-  add(const PlaneMoments& o)
-  {
-    w += o.w;
-    sum += o.sum;
-    xx += o.xx, xy += o.xy, xz += o.xz, yy += o.yy, yz += o.yz, zz += o.zz;
-  }
-  /// The covariance about the centroid.
-  Eigen::Matrix3d
-  covariance() const
-  {
-    const Eigen::Vector3d c = sum / w;
-    Eigen::Matrix3d m;
-    m(0, 0) = xx / w - c.x() * c.x();
-    m(0, 1) = m(1, 0) = xy / w - c.x() * c.y();
-    m(0, 2) = m(2, 0) = xz / w - c.x() * c.z();
-    m(1, 1) = yy / w - c.y() * c.y();
-    m(1, 2) = m(2, 1) = yz / w - c.y() * c.z();
-    m(2, 2) = zz / w - c.z() * c.z();
-    return m;
-  }
-};
-} // namespace
-
 std::size_t
 spreadNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& table,
               const NormalEstimationParams& params, int rounds, NormalEstimate& estimate)
@@ -181,25 +140,24 @@ spreadNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& tab
   if (n <= 1 || rounds < 1)
     return 0;
   const std::size_t k = table.columnsFor(params.k);
-  // Raw moments about the frame's origin: the positions are near it (unit diagonal), so the
-  // centred covariance of a bump of radius r loses about 1e-16 / r^2 of its value to
-  // cancellation, far below the noise.
+  // Algorithm 1's plane moments (cluster_statistics.h): each point's about itself, so the
+  // bump's covariance does not lose its small spread to cancellation against the position.
   std::vector<PlaneMoments> current(n), next(n);
   for (std::size_t i = 0; i < n; ++i)
-    current[i] = PlaneMoments::of(positions[i]);
+    current[i] = PlaneMoments::ofPoint(positions[i], 1.0);
   for (int round = 0; round < rounds; ++round) {
     countInParallel(n, params.threads, [&](std::size_t i) {
-      PlaneMoments m = current[i];
+      PlaneMoments& m = next[i];
+      m = current[i];
       const PointIndex* row = table.row(i);
       for (std::size_t c = 0; c < k; ++c)
-        m.add(current[row[c]]);
-      next[i] = m;
+        m.absorb(current[row[c]]);
       return false;
     });
     current.swap(next);
   }
   return countInParallel(n, params.threads, [&](std::size_t i) {
-    const SymmetricEigen3 eig = symmetricEigen3(current[i].covariance());
+    const SymmetricEigen3 eig = symmetricEigen3(current[i].scatter());
     if (!(eig.values(1) > 1e-12 * eig.values(2)))
       return false; // no plane: the point keeps its own normal
     estimate.normals[i] = eig.vectors.col(0);

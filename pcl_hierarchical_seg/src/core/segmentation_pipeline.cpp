@@ -203,7 +203,7 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   // The noise level of the PCA normals, measured once for the wide or spread normals and
   // sharpening.
   double pca_noise = -1;
-  bool noise_measured = false; // g.quadric_residuals and g.noise_level are set
+  int spread_rounds = 0; // 2 or more: the normals are spread, the noise level set here
   const bool wide = params.k_normals_wide > np.k && params.k_normals_wide < n;
   if (!input_normals && (wide || params.normal_spread_ratio > 0)) {
     std::vector<double> pca_residuals =
@@ -216,16 +216,14 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                               table.columnsFor(params.k_normals),
                               table.columnsFor(params.k_graph), params.threads)
             : pca_noise;
-    const int rounds = spreadRounds(cloud_noise, g.spacing, params.normal_spread_ratio);
-    if (rounds >= 2) {
+    spread_rounds = spreadRounds(cloud_noise, g.spacing, params.normal_spread_ratio);
+    if (spread_rounds >= 2) {
       // The cloud's noise level is the PCA normals' (measured on a subsample where the
       // cloud is dense): measured with the spread normals it came out lower, 1.67e-3 for
       // 2.0e-3 on noisy stepped_shaft at 1,000,000 points, and the tolerances with it.
       g.quadric_residuals = std::move(pca_residuals);
-      g.noise_level = cloud_noise;
-      noise_measured = true;
-      pca_noise = g.noise_level;
-      spreadNormals(g.data.positions, table, np, rounds, estimate);
+      g.noise_level = pca_noise = cloud_noise;
+      spreadNormals(g.data.positions, table, np, spread_rounds, estimate);
     } else if (wide && pca_noise > kWideNormalsMinNoise * g.spacing) {
       // Under noise a k_normals neighbourhood is too small to average it out (the denser the
       // cloud, the smaller the neighbourhood and the noisier the normal), but a wide one
@@ -273,7 +271,7 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
     t.orientation += lap(clock);
   }
 
-  if (!noise_measured) {
+  if (spread_rounds < 2) {
     g.quadric_residuals = quadricResiduals(g.data.positions, g.data.normals, table,
                                            table.columnsFor(params.k_normals), params.threads);
     g.noise_level = noiseLevel(g.quadric_residuals);

@@ -47,6 +47,12 @@ struct PlaneMoments
   /// The moments of the union (expressed about this cluster's reference).
   PlaneMoments
   merged(const PlaneMoments& other) const;
+  /// The same in place: this becomes the union (spreadNormals adds a point's neighbours' so).
+  void
+  absorb(const PlaneMoments& other);
+  /// The weighted covariance about the centroid times the weight: second - first first^T / w.
+  Eigen::Matrix3d
+  scatter() const;
   /// sum w d^2 to the least-squares plane (0 for fewer than 3 points' worth of spread).
   double
   planeResidual() const;

@@ -88,10 +88,9 @@ widenNormals(const std::vector<Eigen::Vector3d>& positions, const KnnTable& wide
 /// round. For dense noisy clouds, where k neighbours are too few against the noise (their
 /// radius shrinks with the spacing, the noise does not): the tilt of a plane fitted under
 /// noise sigma to m points spread over radius r is about sigma / (r sqrt(m)), and both r and
-/// m grow with the rounds. One round is the plain PCA of the k-neighbourhood; weights are
-/// uniform;
-/// the plane residuals stay the k-neighbourhood's. A point whose bump spans no plane keeps
-/// its normal.
+/// m grow with the rounds. One round is the plain (uniform) PCA of the k-neighbourhood. The
+/// plane residuals stay the k-neighbourhood's. A point whose bump spans no plane keeps its
+/// normal.
 /// \return how many normals were replaced. \throws std::invalid_argument when the table or
 ///         the estimate is not of `positions`, or the table has too few columns.
 std::size_t
