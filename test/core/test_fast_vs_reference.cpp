@@ -5,14 +5,16 @@
 // checked merge for merge against a naive Algorithm 1 in test_hierarchical_clustering.cpp.
 //
 // Issue 5 asks for >= 0.98. Measured (8000 points, normals from the primitives of a
-// provisional segmentation in both modes, Algorithm 2 with its noise margin): box, l_bracket
-// and torus_ring 1.000, plate_holes 0.887, nozzle 0.697, cup_socket 0.602, stepped_shaft
-// 0.433 (before the margin: 0.985 l_bracket, 0.816, 0.532, 0.792, 0.622 plate_holes; with the
-// PCA normals: 0.972, 0.436, 0.487, 0.578, 0.821). Against the ground truth the fast path is
-// the better of the two on the parts where they differ (hps_eval_generator --points 8000, with
-// --set lazy_updates=false --set superpoint_radius=0 for the reference): stepped_shaft 0.898
-// fast against 0.575 reference, nozzle 0.859 / 0.768, cup_socket 0.935 / 0.518, plate_holes
-// 0.899 / 0.886. The sampled costs change the order of the merges enough to change the cut.
+// provisional segmentation in both modes, Algorithm 2 with its noise margin, the joins after
+// it on these clean parts): box, l_bracket, nozzle and torus_ring 1.000, plate_holes 0.887,
+// cup_socket 0.622, stepped_shaft 0.531 (before the joins after Algorithm 2: nozzle 0.697,
+// cup_socket 0.602, stepped_shaft 0.433; before the margin: 0.985 l_bracket, 0.816, 0.532,
+// 0.792, 0.622 plate_holes; with the PCA normals: 0.972, 0.436, 0.487, 0.578, 0.821). Against
+// the ground truth the fast path is the better of the two on the parts where they differ
+// (hps_eval_generator --points 8000, with --set lazy_updates=false --set superpoint_radius=0
+// for the reference): stepped_shaft 0.898 fast against 0.616 reference, cup_socket 0.963 /
+// 0.518, plate_holes 0.899 / 0.886 (nozzle 0.859 both). The sampled costs change the order of
+// the merges enough to change the cut.
 // Where a part is below 0.98 its floor is the measured value minus 0.03, so a regression
 // still fails and the gap stays written down (docs/SPEED.md).
 #include <pcl_hierarchical_seg/core/segmentation_metrics.h>
@@ -38,9 +40,9 @@ const Part kParts[] = {
   { "box", 0.98 },
   { "plate_holes", 0.887 - 0.03 },
   { "l_bracket", 0.98 },
-  { "stepped_shaft", 0.433 - 0.03 },
-  { "cup_socket", 0.602 - 0.03 },
-  { "nozzle", 0.697 - 0.03 },
+  { "stepped_shaft", 0.531 - 0.03 },
+  { "cup_socket", 0.622 - 0.03 },
+  { "nozzle", 0.98 },
   { "torus_ring", 0.98 },
 };
 

@@ -623,8 +623,17 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
     mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
   t.cut += lap(clock);
   refine();
-  forgetMovedNodes(cut_labels, labels, cut);
   t.refinement += lap(clock);
+  // On a clean cloud Algorithm 2 places the final boundaries, and it straightens what the
+  // joins above saw ragged: two pieces of one face, each with a neighbour's points along its
+  // border, fail their union's test before it and pass after. So the joins run once more
+  // (stepped_shaft, clean, 100,000 points: 12 segments, 0.943 -> its 10 faces, 1.000). On a
+  // noisy cloud the boundary cuts below place them, and joins here measured no better there
+  // (docs/SEGMENTATION.md "Joins after Algorithm 2").
+  if (joins && !boundaryCutsApply(geometry, params))
+    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
+  forgetMovedNodes(cut_labels, labels, cut);
+  t.cut += lap(clock);
   Segmentation seg = makeSegmentation(geometry.data, labels, fit, 1.0, cut, params.threads);
   t.fitting += lap(clock);
   if (params.boundary_smoothing > 0 && boundaryCutsApply(geometry, params)) {
