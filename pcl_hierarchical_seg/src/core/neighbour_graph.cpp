@@ -1,6 +1,7 @@
 // Boost.Geometry 1.74 still includes a header Boost itself deprecated (a #pragma message).
 #define BOOST_ALLOW_DEPRECATED_HEADERS
 #include <pcl_hierarchical_seg/core/neighbour_graph.h>
+#include <pcl_hierarchical_seg/core/parallel_sort.h>
 
 #include <boost/geometry.hpp>
 #include <boost/geometry/index/rtree.hpp>
@@ -466,7 +467,8 @@ connectedComponents(const NeighbourGraph& graph, std::vector<PointIndex>& compon
 }
 
 std::vector<std::pair<PointIndex, PointIndex>>
-minimumSpanningForest(const NeighbourGraph& graph, const std::vector<double>& arc_weights)
+minimumSpanningForest(const NeighbourGraph& graph, const std::vector<double>& arc_weights,
+                      int threads)
 {
   if (arc_weights.size() != graph.arcCount())
     throw std::invalid_argument(where("minimumSpanningForest") + "arc_weights has " +
@@ -495,9 +497,14 @@ minimumSpanningForest(const NeighbourGraph& graph, const std::vector<double>& ar
     for (std::size_t a = graph.offsets[i]; a < graph.offsets[i + 1]; ++a)
       if (graph.targets[a] > i)
         sorted.push_back({ arc_weights[a], static_cast<PointIndex>(i), graph.targets[a] });
-  std::sort(sorted.begin(), sorted.end(), [](const WeightedEdge& x, const WeightedEdge& y) {
-    return std::tie(x.weight, x.source, x.target) < std::tie(y.weight, y.source, y.target);
-  });
+  // Two edges never compare equal (their ends differ), so both cores may sort them: 0.54 ->
+  // 0.28 s for the 5.7M edges of 1M points, the same forest.
+  sortInParallel(
+      sorted.begin(), sorted.end(),
+      [](const WeightedEdge& x, const WeightedEdge& y) {
+        return std::tie(x.weight, x.source, x.target) < std::tie(y.weight, y.source, y.target);
+      },
+      threads);
   std::vector<std::size_t> rank(n), parent(n);
   boost::disjoint_sets<std::size_t*, std::size_t*> sets(rank.data(), parent.data());
   for (std::size_t v = 0; v < n; ++v)

@@ -80,7 +80,8 @@ orientNormals(const std::vector<Eigen::Vector3d>& positions, const NeighbourGrap
       cost[a] = 1 - std::abs(normals[i].dot(normals[j])) +
                 length_scale * (positions[j] - positions[i]).norm();
     }
-  const NeighbourGraph tree = forestAdjacency(n, minimumSpanningForest(graph, cost));
+  const NeighbourGraph tree =
+      forestAdjacency(n, minimumSpanningForest(graph, cost, params.threads));
 
   // 2. Propagation, breadth first from the smallest index of each component (the trees of the
   // forest span the graph's components); `order` lists the points component by component.

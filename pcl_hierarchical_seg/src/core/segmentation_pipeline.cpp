@@ -267,7 +267,9 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                      params.threads);
     }
     t.normals += lap(clock);
-    orientNormals(g.data.positions, g.graph, g.data.normals);
+    NormalOrientationParams orientation;
+    orientation.threads = params.threads;
+    orientNormals(g.data.positions, g.graph, g.data.normals, {}, orientation);
     t.orientation += lap(clock);
   }
 
@@ -422,6 +424,7 @@ clusterPoints(const PointGeometry& geometry, const SegmentationParameters& param
     so.max_normal_step = params.superpoint_normal_step * 3.14159265358979323846 / 180.0;
     so.plane_tolerance = std::max(2.5 * geometry.noise_level, 0.05 * geometry.spacing);
     so.max_size = params.superpoint_size;
+    so.threads = params.threads;
     options.superpoints = growSuperpoints(geometry.data.positions, geometry.data.normals,
                                           geometry.graph, geometry.plane_residuals, so);
   }

@@ -1,4 +1,5 @@
 #include <pcl_hierarchical_seg/core/cluster_statistics.h>
+#include <pcl_hierarchical_seg/core/parallel_sort.h>
 #include <pcl_hierarchical_seg/core/superpoints.h>
 
 #include <algorithm>
@@ -30,11 +31,14 @@ growSuperpoints(const std::vector<Eigen::Vector3d>& positions,
     level[i] = std::llround(std::min(flatness[i], 1e9) * 1e9);
   std::vector<PointIndex> seeds(n);
   std::iota(seeds.begin(), seeds.end(), 0);
-  std::sort(seeds.begin(), seeds.end(), [&](PointIndex a, PointIndex b) {
-    if (level[a] != level[b])
-      return level[a] < level[b];
-    return place[a] != place[b] ? place[a] < place[b] : a < b;
-  });
+  sortInParallel(
+      seeds.begin(), seeds.end(),
+      [&](PointIndex a, PointIndex b) {
+        if (level[a] != level[b])
+          return level[a] < level[b];
+        return place[a] != place[b] ? place[a] < place[b] : a < b;
+      },
+      options.threads);
   const double step_cos = std::cos(options.max_normal_step);
   const double seed_cos =
       std::cos(std::min(2 * options.max_normal_step, 3.14159265358979323846 / 2));

@@ -210,8 +210,11 @@ connectedComponents(const NeighbourGraph& graph, std::vector<PointIndex>& compon
 ///        the arc with i < j is read). Finite.
 /// \return the forest's edges as (i, j) pairs with i < j, N - (number of components) of them,
 ///         in the order Kruskal accepted them (non-decreasing weight).
+/// \param threads for the sort of the edges (<= 0: omp_get_max_threads()); the forest is the
+///        same for any count.
 /// \throws std::invalid_argument when arc_weights has the wrong size or a non-finite entry.
 std::vector<std::pair<PointIndex, PointIndex>>
-minimumSpanningForest(const NeighbourGraph& graph, const std::vector<double>& arc_weights);
+minimumSpanningForest(const NeighbourGraph& graph, const std::vector<double>& arc_weights,
+                      int threads = 0);
 
 } // namespace hps

@@ -22,6 +22,8 @@ struct NormalOrientationParams
   /// A component whose |vote| is below this fraction of sum_i w_i |p_i - c| is "flat" and takes
   /// the fallback sign (see orientNormals).
   double flat_vote_fraction = 1e-3;
+  /// Threads for the spanning forest's sort (<= 0: all cores); the result is the same.
+  int threads = 0;
 };
 
 struct OrientationSummary

@@ -29,6 +29,8 @@ struct SuperpointOptions
   double max_radius = 0;
   /// Most points in one superpoint.
   std::size_t max_size = 64;
+  /// Threads for the sort of the seeds (<= 0: all cores); the superpoints are the same.
+  int threads = 0;
 };
 
 /// Labels 0 .. S-1, one per point. Seeds are taken in increasing order of `flatness` (e.g.
