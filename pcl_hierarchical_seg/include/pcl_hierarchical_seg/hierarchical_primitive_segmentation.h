@@ -93,7 +93,9 @@ public:
              std::size_t nb_cols) override;
   /// The k-NN search; it is bound to the input cloud (setInputCloud with the valid indexed
   /// points) at each geometry computation, as RegionGrowing does. Default (null): a
-  /// pcl::search::KdTree. Its queries must be safe to run concurrently.
+  /// pcl::search::KdTree of the class's own over a copy of those points in Z-order (faster
+  /// than one over the cloud's own order; the same neighbours). Its queries must be safe to
+  /// run concurrently.
   void
   setSearchMethod(const SearchPtr& search);
   SearchPtr

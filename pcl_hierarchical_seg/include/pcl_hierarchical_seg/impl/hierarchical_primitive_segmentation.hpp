@@ -164,8 +164,10 @@ HierarchicalPrimitiveSegmentation<PointT, NormalT>::extract(
     return;
   }
   const auto knn = [this](const pcl::Indices& rows, std::size_t k) {
+    // Without a search of the user's, computeKnnTable builds its own pcl::search::KdTree on
+    // a copy of the rows in Z-order (neighbour_search.h); the table is the same.
     if (!search_)
-      search_.reset(new pcl::search::KdTree<PointT>);
+      return hps::computeKnnTable<PointT>(*input_, rows, k, nullptr, params_.threads);
     search_->setInputCloud(input_, pcl::IndicesConstPtr(new pcl::Indices(rows)));
     return hps::computeKnnTable<PointT>(*input_, rows, k, search_, params_.threads);
   };
