@@ -20,9 +20,8 @@ namespace hps::detail {
 /// c = 0 .. n - 1, on `threads` threads: `nearest(c, m, found, d2)` asks the search for the m
 /// points nearest to row(c)'s point, whose position is `query_position(c)`; `row_of(idx)` is
 /// the table row of a returned point (-1: not in the table) and `position_of(idx)` its
-/// position. Distances are recomputed in double
-/// and ranked by finishKnnRow, and a row whose k-th place may tie with a point not returned
-/// is searched again with twice as many.
+/// position. Distances are recomputed in double and ranked by finishKnnRow, and a row whose
+/// k-th place may tie with a point not returned is searched again with twice as many.
 template <class Nearest, class Row, class QueryPosition, class RowOf, class PositionOf>
 void
 fillKnnRows(KnnTable& table, std::size_t n, int threads, const Nearest& nearest, const Row& row,
