@@ -140,7 +140,7 @@ TEST(SpreadRounds, FollowTheNoiseToSpacingRatio)
   EXPECT_EQ(hps::spreadRounds(0.4, 1.0, 0.2), 2);
   EXPECT_EQ(hps::spreadRounds(0.62, 1.0, 0.2), 3);
   EXPECT_EQ(hps::spreadRounds(2.0, 2.5, 0.2), 4); // only the ratio counts
-  EXPECT_EQ(hps::spreadRounds(100.0, 1.0, 0.2), static_cast<int>(hps::kMaxSpreadRounds));
+  EXPECT_EQ(hps::spreadRounds(100.0, 1.0, 0.2), hps::kMaxSpreadRounds);
   EXPECT_EQ(hps::spreadRounds(1.0, 1.0, 0.0), 0); // off
   EXPECT_EQ(hps::spreadRounds(1.0, 0.0, 0.2), 0); // no spacing (one point)
 }

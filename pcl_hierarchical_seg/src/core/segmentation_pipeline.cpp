@@ -170,7 +170,8 @@ spreadRounds(double noise, double spacing, double ratio)
 {
   if (!(ratio > 0) || !(spacing > 0) || !(noise >= 2 * ratio * spacing))
     return 0;
-  return static_cast<int>(std::min(kMaxSpreadRounds, std::floor(noise / (ratio * spacing))));
+  return static_cast<int>(
+      std::min<double>(kMaxSpreadRounds, std::floor(noise / (ratio * spacing))));
 }
 
 PointGeometry

@@ -56,7 +56,7 @@ constexpr double kCleanNoiseRatio = 0.02;
 
 /// The most rounds of spreadNormals a cloud takes (4 at 1,000,000 points with 0.2 % noise):
 /// each costs N k additions, and the neighbourhood grows with them.
-constexpr double kMaxSpreadRounds = 32;
+constexpr int kMaxSpreadRounds = 32;
 
 /// Rounds of spreadNormals for a cloud whose noise level is `noise` at point spacing
 /// `spacing`: one per `ratio` of their ratio, floor(noise / (ratio spacing)), at most

@@ -16,19 +16,19 @@
 
 namespace hps::detail {
 
-/// Fills every row of `table` (n rows, table.k columns), visiting them in the order `row(c)`,
-/// c = 0 .. n - 1, on `threads` threads: `nearest(c, m, found, d2)` asks the search for the m
-/// points nearest to row(c)'s point, whose position is `query_position(c)`; `row_of(idx)` is
+/// Fills every row of `table`, visiting them in `query_order` on `threads` threads:
+/// `nearest(c, m, found, d2)` asks the search for the m points nearest to row
+/// query_order[c]'s point, whose position is `query_position(c)`; `row_of(idx)` is
 /// the table row of a returned point (-1: not in the table) and `position_of(idx)` its
 /// position. Distances are recomputed in double and ranked by finishKnnRow, and a row whose
 /// k-th place may tie with a point not returned is searched again with twice as many.
-template <class Nearest, class Row, class QueryPosition, class RowOf, class PositionOf>
+template <class Nearest, class QueryPosition, class RowOf, class PositionOf>
 void
-fillKnnRows(KnnTable& table, std::size_t n, int threads, const Nearest& nearest, const Row& row,
-            const QueryPosition& query_position, const RowOf& row_of,
+fillKnnRows(KnnTable& table, const std::vector<PointIndex>& query_order, int threads,
+            const Nearest& nearest, const QueryPosition& query_position, const RowOf& row_of,
             const PositionOf& position_of)
 {
-  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(query_order.size());
   std::exception_ptr failure;
 #pragma omp parallel num_threads(threads > 0 ? threads : omp_get_max_threads())
   {
@@ -39,7 +39,7 @@ fillKnnRows(KnnTable& table, std::size_t n, int threads, const Nearest& nearest,
     for (std::ptrdiff_t cc = 0; cc < count; ++cc) {
       const std::size_t c = static_cast<std::size_t>(cc);
       try {
-        const std::size_t i = row(c);
+        const std::size_t i = query_order[c];
         const Eigen::Vector3d q = query_position(c);
         // Itself, k neighbours and one more to rule out a tie at the k-th place (k + 1 would
         // always need a second search).
@@ -143,21 +143,19 @@ hps::computeKnnTable(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& i
     pcl::search::KdTree<pcl::PointXYZ> tree(false); // finishKnnRow ranks the candidates
     tree.setInputCloud(copy);
     detail::fillKnnRows(
-        table, n, threads,
+        table, query_order, threads,
         [&](std::size_t c, int m, pcl::Indices& found, std::vector<float>& d2) {
           tree.nearestKSearch((*copy)[c], m, found, d2);
         },
-        [&](std::size_t c) { return query_order[c]; }, [&](std::size_t c) { return at(c); },
-        [&](pcl::index_t idx) { return static_cast<std::int64_t>(query_order[idx]); },
+        at, [&](pcl::index_t idx) { return static_cast<std::int64_t>(query_order[idx]); },
         [&](pcl::index_t idx) { return at(static_cast<std::size_t>(idx)); });
     return table;
   }
   detail::fillKnnRows(
-      table, n, threads,
+      table, query_order, threads,
       [&](std::size_t c, int m, pcl::Indices& found, std::vector<float>& d2) {
         search->nearestKSearch(cloud[indices[query_order[c]]], m, found, d2);
       },
-      [&](std::size_t c) { return query_order[c]; },
       [&](std::size_t c) { return position(indices[query_order[c]]); },
       [&](pcl::index_t idx) { return row_of[idx]; }, position);
   return table;
