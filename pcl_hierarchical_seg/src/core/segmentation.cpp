@@ -11,7 +11,7 @@
 namespace hps {
 
 namespace {
-/// One fit: every type, each polished, then the selection.
+/// One fit: the types in order, each polished, then the selection.
 PrimitiveFit
 fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
 {
@@ -22,29 +22,46 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
   // A plane within the floor is the choice whatever the other types fit (a richer type must
   // lower the floored residual by a factor, selectPrimitive): the curved fits and their
   // polish are skipped. On a noise-free cloud that is every planar node and segment.
+  const double floor2 = selection.residual_floor * selection.residual_floor * weightSum(points);
   if ((options.primitives & maskOf(PrimitiveType::Plane)) &&
       selection.max_residual_ratio <= 1) {
     const PrimitiveFit flat = fitWithResidual(PrimitiveType::Plane, points);
-    const double floor2 =
-        selection.residual_floor * selection.residual_floor * weightSum(points);
     if (flat.ok() && flat.residual <= floor2)
       return flat;
   }
-  PrimitiveFits fits;
-  fitAllPrimitives(points, options.primitives, fits);
-  addTorusFromCylinder(points, options.primitives, fits);
-  // Polish every candidate before choosing: the closed forms take their axes from noisy
-  // normals, and a cylinder or torus whose closed form is poor (normals blurred in a narrow
-  // groove) can still be the type that fits once polished, so choosing among unpolished
-  // residuals would pick the wrong type. A quick polish on a small stride of the points
-  // ranks the candidates; the chosen one is then polished on all of them.
-  if (options.geometric_refinement) {
-    GeometricRefinementOptions quick;
-    quick.max_points = 256;
-    quick.max_iterations = 15;
-    for (PrimitiveFit& f : fits)
-      if (f.ok())
-        f.residual = refineGeometrically(f.primitive, points, quick);
+  // Types in parameter order. Polish every candidate before choosing: the closed forms take
+  // their axes from noisy normals, and a cylinder or torus whose closed form is poor
+  // (normals blurred in a narrow groove) can still be the type that fits once polished, so
+  // choosing among unpolished residuals would pick the wrong type. A quick polish on a
+  // small stride of the points ranks the candidates; the chosen one is then polished on all
+  // of them. Once the choice so far is within the floor no richer type can replace it
+  // (selectPrimitive: it must lower the floored residual), so the richer types are neither
+  // fitted nor polished; the choice is the one all five would give.
+  GeometricRefinementOptions quick;
+  quick.max_points = 256;
+  quick.max_iterations = 15;
+  const bool choice_final_within_floor =
+      selection.max_residual_ratio <= 1 && selection.penalty_per_parameter >= 0;
+  PrimitiveFits fits, closed_forms;
+  for (int t = 0; t < kPrimitiveTypeCount; ++t) {
+    const auto type = static_cast<PrimitiveType>(t);
+    if (!(options.primitives & maskOf(type)))
+      continue;
+    fits[t] = fitWithResidual(type, points);
+    if (type == PrimitiveType::Cylinder) {
+      closed_forms[t] = fits[t]; // the torus from the cylinder starts from the closed form
+    } else if (type == PrimitiveType::Torus) {
+      closed_forms[t] = fits[t];
+      addTorusFromCylinder(points, options.primitives, closed_forms);
+      fits[t] = closed_forms[t];
+    }
+    if (options.geometric_refinement && fits[t].ok())
+      fits[t].residual = refineGeometrically(fits[t].primitive, points, quick);
+    if (choice_final_within_floor) {
+      const int so_far = selectPrimitive(fits, weightSum(points), points.size, selection);
+      if (so_far >= 0 && fits[so_far].residual <= floor2)
+        break;
+    }
   }
   const int chosen = selectPrimitive(fits, weightSum(points), points.size, selection);
   if (chosen < 0)
