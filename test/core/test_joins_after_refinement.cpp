@@ -35,3 +35,28 @@ TEST(JoinsAfterRefinement, CleanDenseFacesComeOutWhole)
     EXPECT_GE(miou, 0.99) << part.model;
   }
 }
+
+// The joins test a segment's candidate unions on every thread a batch at a time and keep the
+// first that passes in rank order (mergeExplainedNeighbours): the segments must be those of
+// one thread. The noisy countersunk_plate joins hundreds of fragments.
+TEST(JoinsAfterRefinement, TheSameSegmentsOnOneAndTwoThreads)
+{
+  const struct
+  {
+    const char* model;
+    double noise;
+  } runs[] = { { "countersunk_plate", 0.002 }, { "stepped_shaft", 0 } };
+  for (const auto& run : runs) {
+    const hps::generator::GeneratedModel m =
+        hps_test::generatedPart(run.model, 30000, run.noise);
+    hps::SegmentationParameters one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const hps::PipelineResult a = hps::runSegmentationPipeline(m.points.positions, one);
+    const hps::PipelineResult b = hps::runSegmentationPipeline(m.points.positions, two);
+    std::printf("%s, noise %g: %zu segments on one thread, %zu on two\n", run.model, run.noise,
+                a.segmentation.segments.size(), b.segmentation.segments.size());
+    EXPECT_GT(a.segmentation.segments.size(), 1u);
+    EXPECT_EQ(a.segmentation.labels, b.segmentation.labels) << run.model;
+  }
+}
