@@ -36,9 +36,9 @@ TEST(JoinsAfterRefinement, CleanDenseFacesComeOutWhole)
   }
 }
 
-// The joins test a segment's candidate unions on every thread a batch at a time and keep the
-// first that passes in rank order (mergeExplainedNeighbours): the segments must be those of
-// one thread. The noisy countersunk_plate joins hundreds of fragments.
+// The stages that run on several threads (the k-NN table, the per-point geometry, Algorithm
+// 1's first phase, the cut's frontier, the fits of the segments) must give the segments of
+// one thread. The noisy countersunk_plate joins hundreds of fragments after its cut.
 TEST(JoinsAfterRefinement, TheSameSegmentsOnOneAndTwoThreads)
 {
   const struct

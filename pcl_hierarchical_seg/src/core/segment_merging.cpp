@@ -5,14 +5,13 @@
 #include <algorithm>
 #include <map>
 #include <numeric>
-#include <omp.h>
 
 namespace hps {
 
 std::size_t
 mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
-                         std::size_t min_points, int threads)
+                         std::size_t min_points)
 {
   const std::uint32_t count = labelCount(labels);
   std::vector<std::vector<PointIndex>> members(count);
@@ -44,17 +43,6 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<std::size_t, std::size_t>> failed;
 
   const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
-  const auto unionIsExplained = [&](std::uint32_t a, std::uint32_t b) {
-    std::vector<PointIndex> both = members[a];
-    both.insert(both.end(), members[b].begin(), members[b].end());
-    bool ok = testInliers(data, both.data(), both.size(), options).explained;
-    if (ok && options.use_description_length)
-      ok =
-          !compareSplit(data, both.data(), both.size(), members[a].size(), mdl).splitIsBetter();
-    return ok;
-  };
-  const int nthreads = threads > 0 ? threads : omp_get_max_threads();
-  const std::size_t batch = static_cast<std::size_t>(std::max(nthreads, 1));
   std::size_t joins = 0;
   std::vector<PointIndex> joined;
   for (bool changed = true; changed;) {
@@ -80,37 +68,23 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
           return x.first > y.first;
         return place[members[x.second].front()] < place[members[y.second].front()];
       });
-      // The untried neighbours, tested in rank order; the first whose union passes joins.
-      // The tests are pure functions of the two member lists, so a batch of them runs on
-      // every thread and the first pass in rank order wins: the joins are those of testing
-      // one at a time, the tests after it in its batch are discarded.
-      std::vector<std::uint32_t> untried;
       for (const auto& [arcs, b] : ranked) {
         const auto key = std::minmax(a, b);
+        const auto sizes =
+            std::make_pair(members[key.first].size(), members[key.second].size());
         const auto it = failed.find(key);
-        if (it == failed.end() ||
-            it->second != std::make_pair(members[key.first].size(), members[key.second].size()))
-          untried.push_back(b);
-      }
-      std::uint32_t b = kUnlabelled;
-      for (std::size_t start = 0; start < untried.size() && b == kUnlabelled; start += batch) {
-        const std::size_t end = std::min(untried.size(), start + batch);
-        std::vector<char> passed(end - start, 0);
-#pragma omp parallel for schedule(dynamic) num_threads(nthreads) if (end - start > 1)
-        for (std::size_t i = start; i < end; ++i)
-          passed[i - start] = unionIsExplained(a, untried[i]);
-        for (std::size_t i = start; i < end && b == kUnlabelled; ++i) {
-          if (passed[i - start]) {
-            b = untried[i];
-          } else {
-            const auto key = std::minmax(a, untried[i]);
-            failed[key] = std::make_pair(members[key.first].size(), members[key.second].size());
-          }
-        }
-      }
-      if (b != kUnlabelled) {
+        if (it != failed.end() && it->second == sizes)
+          continue;
         joined = members[a];
         joined.insert(joined.end(), members[b].begin(), members[b].end());
+        bool ok = testInliers(data, joined.data(), joined.size(), options).explained;
+        if (ok && options.use_description_length)
+          ok = !compareSplit(data, joined.data(), joined.size(), members[a].size(), mdl)
+                    .splitIsBetter();
+        if (!ok) {
+          failed[key] = sizes;
+          continue;
+        }
         const std::uint32_t keep = members[a].size() >= members[b].size() ? a : b;
         const std::uint32_t gone = keep == a ? b : a;
         owner[gone] = keep;
@@ -132,6 +106,7 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
         around[gone].clear();
         ++joins;
         changed = true;
+        break;
       }
     }
   }

@@ -624,7 +624,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
     t.refinement += lap(clock);
   }
   if (joins)
-    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3, params.threads);
+    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
   t.cut += lap(clock);
   refine();
   t.refinement += lap(clock);
@@ -635,7 +635,7 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
   // noisy cloud the boundary cuts below place them, and joins here measured no better there
   // (docs/SEGMENTATION.md "Joins after Algorithm 2").
   if (joins && !boundaryCutsApply(geometry, params))
-    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3, params.threads);
+    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
   forgetMovedNodes(cut_labels, labels, cut);
   t.cut += lap(clock);
   Segmentation seg = makeSegmentation(geometry.data, labels, fit, 1.0, cut, params.threads);

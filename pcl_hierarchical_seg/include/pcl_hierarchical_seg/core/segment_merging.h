@@ -21,13 +21,11 @@ namespace hps {
 /// joins nothing, and a pair that failed is tried again only once one side has changed.
 /// Segments with fewer than `min_points` points take no part (they are fragments, left to
 /// dissolve). Labels are kept (a joined segment takes the label of the larger), so some
-/// labels may end up empty. Returns the number of joins. A segment's candidate unions are
-/// tested on `threads` threads (0: OpenMP's default) a batch at a time; the joins are the
-/// same on any number.
+/// labels may end up empty. Returns the number of joins.
 std::size_t
 mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
-                         std::size_t min_points = 0, int threads = 1);
+                         std::size_t min_points = 0);
 
 /// Labels of segments with fewer than `min_points` points (candidates to dissolve).
 std::vector<bool>
