@@ -1,5 +1,6 @@
 #include <pcl_hierarchical_seg/core/curvature_estimation.h>
 #include <pcl_hierarchical_seg/core/linear_algebra.h>
+#include <pcl_hierarchical_seg/core/regular_solve.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -70,11 +71,8 @@ ShapeOperatorFit::solve(PrincipalCurvatureEstimate& out) const
   const Vector5d b = scale.cwiseProduct(rhs_);
   Vector5d x = Vector5d::Zero();
   if (correct_tilt_) {
-    const Eigen::SelfAdjointEigenSolver<Matrix5d> eig(m);
-    if (!(eig.eigenvalues()(0) > 1e-9 * eig.eigenvalues()(4)))
+    if (!solveIfRegular<5>(m, b, 1e-9, x))
       return false;
-    x = eig.eigenvectors() *
-        ((eig.eigenvectors().transpose() * b).cwiseQuotient(eig.eigenvalues()));
   } else {
     const SymmetricEigen3 eig = symmetricEigen3(m.topLeftCorner<3, 3>());
     // Three distinct tangent directions (modulo sign) make the matrix regular; fewer leave a

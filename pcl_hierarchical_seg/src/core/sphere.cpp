@@ -1,7 +1,6 @@
 #include <pcl_hierarchical_seg/core/linear_algebra.h>
+#include <pcl_hierarchical_seg/core/regular_solve.h>
 #include <pcl_hierarchical_seg/core/sphere.h>
-
-#include <Eigen/Eigenvalues>
 
 #include <cmath>
 
@@ -67,13 +66,10 @@ fitSphere(const PointSubset& points, Sphere& sphere)
     n.noalias() += w * r * r.transpose();
     b.noalias() += w * u.squaredNorm() * r;
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(n);
-  const Eigen::Vector4d ev = eig.eigenvalues();
   // Coplanar points leave one direction of (c, e) free: every sphere through their circle.
-  if (!(ev(0) > 1e-13 * ev(3)))
+  Eigen::Vector4d x;
+  if (!solveIfRegular<4>(n, b, 1e-13, x))
     return FitStatus::Degenerate;
-  const Eigen::Vector4d x =
-      eig.eigenvectors() * ((eig.eigenvectors().transpose() * b).cwiseQuotient(ev));
   const double r2 = x(3) + x.head<3>().squaredNorm();
   if (!(r2 > 0))
     return FitStatus::Degenerate;
