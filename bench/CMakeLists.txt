@@ -7,6 +7,11 @@ target_link_libraries(hps_eval_generator PRIVATE hps_core hps_generator)
 # bench_args.h (lists, CSV) needs the data default even where no data is read.
 target_compile_definitions(hps_eval_generator PRIVATE HPS_DEFAULT_DATA_DIR="${HPS_BENCH_DATA_DIR}")
 hps_set_warnings(hps_eval_generator)
+# What the ground truth itself scores labelled by the nearer primitive or the nearer surface.
+add_executable(hps_eval_ceiling evaluate_ceiling.cpp)
+target_link_libraries(hps_eval_ceiling PRIVATE hps_core hps_generator)
+target_compile_definitions(hps_eval_ceiling PRIVATE HPS_DEFAULT_DATA_DIR="${HPS_BENCH_DATA_DIR}")
+hps_set_warnings(hps_eval_ceiling)
 foreach(tool shrec fit4cad)
   add_executable(hps_eval_${tool} evaluate_${tool}.cpp)
   target_link_libraries(hps_eval_${tool} PRIVATE hps_core)

@@ -1,0 +1,190 @@
+// How well any labelling could do on the generator's noisy parts: two labellings built from
+// the ground truth itself, scored like the segmentation (mIoU with Hungarian matching).
+//
+//   hps_eval_ceiling [--models a,b,...] [--points N] [--noise S] [--seed K] [--dense F]
+//
+// "nearest primitive": each point takes, among the true faces of itself and its k_graph
+// nearest neighbours, the face whose exact (untrimmed) primitive is nearest. That is the rule
+// of Algorithm 2 given the exact primitives: the most a segmentation can reach by placing
+// boundaries at the nearer primitive. "nearest surface": each point takes the face of the
+// nearest point of a noise-free sampling F times as dense (the nearest point of the trimmed
+// surface; about what the best labelling from positions alone can reach under isotropic
+// noise). The third column is the default segmentation's, for comparison.
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
+#include <pcl_hierarchical_seg/core/segmentation_metrics.h>
+#include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
+#include <pcl_hierarchical_seg/generator/generator.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "bench_args.h"
+
+namespace {
+
+struct Args
+{
+  std::vector<std::string> models;
+  hps::generator::GeneratorOptions gen;
+  std::size_t dense = 30;
+};
+
+Args
+parse(int argc, char** argv)
+{
+  Args a;
+  a.gen.points = 30000;
+  a.gen.noise = 0.002;
+  hps_bench::ArgReader args(argc, argv);
+  while (args.next()) {
+    if (args.is("--models"))
+      a.models = hps_bench::splitList(args.value());
+    else if (args.is("--points"))
+      a.gen.points = std::stoul(args.value());
+    else if (args.is("--noise"))
+      a.gen.noise = std::stod(args.value());
+    else if (args.is("--seed"))
+      a.gen.seed = std::stoull(args.value());
+    else if (args.is("--dense"))
+      a.dense = std::stoul(args.value());
+    else
+      args.unknown();
+  }
+  if (a.gen.points < 2 || a.dense < 1)
+    throw std::invalid_argument("--points must be at least 2 and --dense at least 1");
+  if (a.models.empty())
+    for (const auto& m : hps::generator::listModels())
+      a.models.push_back(m.name);
+  return a;
+}
+
+/// Each point's face by the nearer exact primitive among the faces around it.
+std::vector<std::uint32_t>
+nearestPrimitiveLabels(const hps::generator::GeneratedModel& model, std::size_t k)
+{
+  const auto& x = model.points.positions;
+  const hps::KnnTable table = hps::computeKnnTable(x, k);
+  const std::size_t columns = table.columnsFor(k);
+  std::vector<std::uint32_t> labels(x.size(), hps::kUnlabelled);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    double best = INFINITY;
+    const auto consider = [&](std::uint32_t face) {
+      if (face >= model.patches.size())
+        return; // an outlier's label
+      const double d = std::abs(hps::signedDistance(model.patches[face].primitive, x[i]));
+      if (d < best) {
+        best = d;
+        labels[i] = face;
+      }
+    };
+    consider(model.labels[i]);
+    for (std::size_t c = 0; c < columns; ++c)
+      consider(model.labels[table.row(i)[c]]);
+  }
+  return labels;
+}
+
+/// Each point's face by the nearest point of a noise-free sampling `dense` times as dense.
+std::vector<std::uint32_t>
+nearestSurfaceLabels(const hps::generator::GeneratedModel& model, const Args& args)
+{
+  hps::generator::GeneratorOptions clean = args.gen;
+  clean.points = args.gen.points * args.dense;
+  clean.noise = 0;
+  clean.seed = args.gen.seed + 1;
+  const hps::generator::GeneratedModel surface =
+      hps::generator::generateModel(model.name, clean);
+  // A hash grid of cells a few noise levels wide; the rings grow until a point is found and
+  // one ring beyond it is searched (a nearer point can lie in the next ring).
+  const double cell = std::max(4 * args.gen.noise, 1e-3) * model.bbox_diagonal;
+  const auto key = [](long long i, long long j, long long k) {
+    return (i * 73856093LL) ^ (j * 19349663LL) ^ (k * 83492791LL);
+  };
+  std::unordered_map<long long, std::vector<std::uint32_t>> grid;
+  const auto cellOf = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(std::floor(p.x() / cell), std::floor(p.y() / cell),
+                           std::floor(p.z() / cell))
+        .cast<long long>()
+        .eval();
+  };
+  for (std::uint32_t i = 0; i < surface.points.positions.size(); ++i) {
+    const auto c = cellOf(surface.points.positions[i]);
+    grid[key(c.x(), c.y(), c.z())].push_back(i);
+  }
+  std::vector<std::uint32_t> labels(model.labels.size(), hps::kUnlabelled);
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const Eigen::Vector3d& p = model.points.positions[i];
+    const auto c = cellOf(p);
+    double best = INFINITY;
+    for (long long r = 1, last = 64; r <= last; ++r) {
+      for (long long a = c.x() - r; a <= c.x() + r; ++a)
+        for (long long b = c.y() - r; b <= c.y() + r; ++b)
+          for (long long d = c.z() - r; d <= c.z() + r; ++d) {
+            const auto it = grid.find(key(a, b, d));
+            if (it == grid.end())
+              continue;
+            for (const std::uint32_t q : it->second) {
+              const double d2 = (surface.points.positions[q] - p).squaredNorm();
+              if (d2 < best) {
+                best = d2;
+                labels[i] = surface.labels[q];
+              }
+            }
+          }
+      if (best < INFINITY && last == 64)
+        last = r + 1;
+    }
+  }
+  return labels;
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  try {
+    const Args args = parse(argc, argv);
+    std::printf("%-22s %7s %9s %9s %9s\n", "model", "points", "nearest", "nearest", "found");
+    std::printf("%-22s %7s %9s %9s %9s\n", "", "", "primitive", "surface", "");
+    double sums[3] = { 0, 0, 0 };
+    const hps::SegmentationParameters params;
+    for (const std::string& name : args.models) {
+      const hps::generator::GeneratedModel model =
+          hps::generator::generateModel(name, args.gen);
+      std::vector<hps::PrimitiveType> types;
+      for (const auto& p : model.patches)
+        types.push_back(p.type);
+      const auto truth = hps::segmentsFromLabels(model.labels, types);
+      const auto score = [&](const std::vector<std::uint32_t>& labels,
+                             const std::vector<hps::PrimitiveType>& label_types) {
+        return hps::scoreSegmentation(truth, hps::segmentsFromLabels(labels, label_types),
+                                      model.labels.size())
+            .mean_iou;
+      };
+      const hps::PipelineResult r =
+          hps::runSegmentationPipeline(model.points.positions, params);
+      std::vector<hps::PrimitiveType> found_types;
+      for (const auto& s : r.segmentation.segments)
+        found_types.push_back(s.fit.ok() ? s.fit.type() : hps::PrimitiveType::Plane);
+      const double m[3] = { score(nearestPrimitiveLabels(model, params.k_graph), types),
+                            score(nearestSurfaceLabels(model, args), types),
+                            score(r.segmentation.labels, found_types) };
+      std::printf("%-22s %7zu %9.3f %9.3f %9.3f\n", name.c_str(), model.labels.size(), m[0],
+                  m[1], m[2]);
+      for (int j = 0; j < 3; ++j)
+        sums[j] += m[j];
+    }
+    const double n = static_cast<double>(args.models.size());
+    std::printf("%-22s %7s %9.3f %9.3f %9.3f\n", "MEAN", "", sums[0] / n, sums[1] / n,
+                sums[2] / n);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hps_eval_ceiling: %s\n", e.what());
+    return 1;
+  }
+}
