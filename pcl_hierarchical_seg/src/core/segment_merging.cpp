@@ -9,9 +9,9 @@
 namespace hps {
 
 std::size_t
-mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
-                         std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
-                         std::size_t min_points)
+joinNeighbours(const PointData& data, const NeighbourGraph& graph,
+               std::vector<std::uint32_t>& labels, std::size_t min_points,
+               const UnionTest& union_passes)
 {
   const std::uint32_t count = labelCount(labels);
   std::vector<std::vector<PointIndex>> members(count);
@@ -42,7 +42,6 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
   // A pair's last failed test, with both sides' sizes then: retried only after a change.
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<std::size_t, std::size_t>> failed;
 
-  const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
   std::size_t joins = 0;
   std::vector<PointIndex> joined;
   for (bool changed = true; changed;) {
@@ -77,11 +76,7 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
           continue;
         joined = members[a];
         joined.insert(joined.end(), members[b].begin(), members[b].end());
-        bool ok = testInliers(data, joined.data(), joined.size(), options).explained;
-        if (ok && options.use_description_length)
-          ok = !compareSplit(data, joined.data(), joined.size(), members[a].size(), mdl)
-                    .splitIsBetter();
-        if (!ok) {
+        if (!union_passes(joined, members[a].size(), a, b)) {
           failed[key] = sizes;
           continue;
         }
@@ -114,6 +109,61 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
     if (l != kUnlabelled)
       l = find(l);
   return joins;
+}
+
+std::size_t
+mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
+                         std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
+                         std::size_t min_points)
+{
+  const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
+  return joinNeighbours(
+      data, graph, labels, min_points,
+      [&](const std::vector<PointIndex>& joined, std::size_t size_a, std::uint32_t,
+          std::uint32_t) {
+        if (!testInliers(data, joined.data(), joined.size(), options).explained)
+          return false;
+        return !options.use_description_length ||
+               !compareSplit(data, joined.data(), joined.size(), size_a, mdl).splitIsBetter();
+      });
+}
+
+std::size_t
+mergeNeighboursByDistance(const PointData& data, const NeighbourGraph& graph,
+                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
+                          double normal_margin, std::size_t min_points)
+{
+  InlierTestOptions by_distance = options;
+  by_distance.normal_fraction = 0; // the normals are read below, against the parts' own fits
+  const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
+  // The weight of a set's points whose normals disagree with its own primitive; a segment's
+  // members change only by growing, so its label and size name them.
+  std::map<std::pair<std::uint32_t, std::size_t>, double> own_bent;
+  const auto bentOf = [&](const PointIndex* points, std::size_t count) {
+    const InlierTestResult r = testInliers(data, points, count, by_distance);
+    return (1 - r.normal_fraction) * weightSum(PointSubset::of(data, points, count));
+  };
+  const auto ownBent = [&](std::uint32_t label, const PointIndex* points, std::size_t count) {
+    const auto key = std::make_pair(label, count);
+    const auto it = own_bent.find(key);
+    return it != own_bent.end() ? it->second : own_bent[key] = bentOf(points, count);
+  };
+  return joinNeighbours(
+      data, graph, labels, min_points,
+      [&](const std::vector<PointIndex>& joined, std::size_t size_a, std::uint32_t a,
+          std::uint32_t b) {
+        const InlierTestResult whole =
+            testInliers(data, joined.data(), joined.size(), by_distance);
+        if (!whole.explained)
+          return false;
+        const double weight = weightSum(PointSubset::of(data, joined.data(), joined.size()));
+        const double parts_bent = ownBent(a, joined.data(), size_a) +
+                                  ownBent(b, joined.data() + size_a, joined.size() - size_a);
+        if ((1 - whole.normal_fraction) * weight > parts_bent + normal_margin * weight)
+          return false;
+        return !options.use_description_length ||
+               !compareSplit(data, joined.data(), joined.size(), size_a, mdl).splitIsBetter();
+      });
 }
 
 std::vector<bool>

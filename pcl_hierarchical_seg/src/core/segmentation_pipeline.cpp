@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -144,6 +145,18 @@ refinementOptions(const SegmentationParameters& params)
   return ro;
 }
 
+/// The noise level of the cloud as a fraction of its point spacing (infinite without a
+/// spacing): how dense a noisy cloud is.
+double
+noiseToSpacing(const PointGeometry& g, const SegmentationParameters& params);
+
+/// segmentTree for a cloud whose noise-to-spacing ratio is `cloud_density` (a subsample's
+/// segmentation stands for a denser cloud).
+Segmentation
+segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
+                   const SegmentationParameters& params, StageTimings* timings,
+                   double cloud_density);
+
 /// The provisional segmentation of a large cloud: made on an even subsample, its labels
 /// spread to every point through U, then Algorithm 2 on every point moves the boundaries,
 /// blurred by the subsample's coarser spacing, to the nearest primitive.
@@ -154,7 +167,8 @@ subsampledProvisionalSegmentation(const PointGeometry& g, const GeometrySubsampl
                                   const std::function<void(std::size_t, std::size_t)>& progress)
 {
   const ClusterTree tree = clusterPoints(sub.geometry, provisional, progress);
-  const Segmentation coarse = segmentTree(tree, sub.geometry, provisional);
+  const Segmentation coarse = segmentTreeOfCloud(tree, sub.geometry, provisional, nullptr,
+                                                 noiseToSpacing(g, provisional));
   std::vector<std::uint32_t> labels = spreadLabels(g.graph, sub.chosen, coarse.labels);
   BoundaryRefinementOptions ro = refinementOptions(provisional);
   ro.max_rounds = std::max(ro.max_rounds, 1);
@@ -335,6 +349,13 @@ bool
 boundaryCutsApply(const PointGeometry& g, const SegmentationParameters& params)
 {
   return effectiveNoiseLevel(g, params) > kCleanNoiseRatio * g.spacing;
+}
+
+double
+noiseToSpacing(const PointGeometry& g, const SegmentationParameters& params)
+{
+  return g.spacing > 0 ? effectiveNoiseLevel(g, params) / g.spacing
+                       : std::numeric_limits<double>::infinity();
 }
 
 } // namespace
@@ -574,11 +595,58 @@ splitSegmentsOnProfiles(const PointGeometry& geometry, Segmentation seg,
   return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, part_types);
 }
 
-} // namespace
+// How many more of a union's points (a fraction of them) may have normals off its primitive
+// than the two segments' own primitives have, in the joins after the profile splits: 0.05
+// and 0.1 measured alike on the noisy parts (30k, ten weakest: 0.856 both; 1: the same), 0.05
+// best on Fit4CAD (0.791, 0.1: 0.790, no limit: 0.783, PC113 0.902 -> 0.606 in 6 segments).
+constexpr double kJoinNormalMargin = 0.05;
+// The joins after the profile splits stop where the noise reaches this fraction of the point
+// spacing (the spread normals' regime, D48, begins at 0.4 at the default ratio): on dense
+// noisy clouds the segments of two faces of one primitive touch through stray arcs across
+// the feature between them. capsule_pin at 300,000 points with 0.2 % noise (0.6 of the
+// spacing): 0.713 -> 0.549, its two shank faces joined across the groove; at 30,000 and
+// 100,000 points (0.2 and 0.34 of the spacing) the pass gains (docs/SEGMENTATION.md).
+constexpr double kJoinsAfterSplitsMaxNoiseRatio = 0.4;
+
+// The joins once more after the profile splits, on noisy clouds, with the normals read
+// relative to the parts (mergeNeighboursByDistance). By then the pieces of a narrow face have
+// their own right primitives but not the right normals: the normals the test reads are the
+// provisional primitives', and where the provisional segmentation merged a narrow face into
+// its neighbour its points kept the neighbour's (capsule_pin's groove wall: two planes
+// within 1 degree of the true one, half of their points' normals more than 25 degrees off
+// it), so no union of the pieces passes the absolute normal test. The relative one asks only
+// that the union's primitive disagree with the normals little more than the pieces' own do,
+// and the description length keeps apart what one primitive describes worse than two
+// (docs/SEGMENTATION.md "Joins after the profile splits").
+Segmentation
+joinAfterProfileSplits(const PointGeometry& geometry, Segmentation seg,
+                       const SegmentFitOptions& fit, const SegmentationParameters& params,
+                       const InlierTestOptions& test)
+{
+  std::vector<std::uint32_t> labels = seg.labels;
+  if (mergeNeighboursByDistance(geometry.data, geometry.graph, labels, test, kJoinNormalMargin,
+                                3) == 0)
+    return seg;
+  // A segment the joins did not touch keeps its type (a profile split's part was fitted
+  // within the types it was judged as); a joined one is fitted freely.
+  const std::size_t count = labelCount(labels);
+  std::vector<PrimitiveMask> types(count, params.primitives);
+  for (std::size_t l = 0; l < count && l < seg.segments.size(); ++l)
+    if (seg.segments[l].fit.ok())
+      types[l] = maskOf(seg.segments[l].fit.type());
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    if (labels[p] != seg.labels[p] && labels[p] < count)
+      types[labels[p]] = params.primitives;
+  std::vector<NodeId> nodes = nodesOf(seg);
+  nodes.resize(count, kNoNode);
+  forgetMovedNodes(seg.labels, labels, nodes);
+  return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, types);
+}
 
 Segmentation
-segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
-            const SegmentationParameters& params, StageTimings* timings)
+segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
+                   const SegmentationParameters& params, StageTimings* timings,
+                   double cloud_density)
 {
   validateParameters(params);
   StageTimings local;
@@ -651,7 +719,21 @@ segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
     seg = splitSegmentsOnProfiles(geometry, std::move(seg), fit, params, test);
     t.refinement += lap(clock);
   }
+  if (joins && boundaryCutsApply(geometry, params) &&
+      cloud_density < kJoinsAfterSplitsMaxNoiseRatio) {
+    seg = joinAfterProfileSplits(geometry, std::move(seg), fit, params, test);
+    t.cut += lap(clock);
+  }
   return seg;
+}
+
+} // namespace
+
+Segmentation
+segmentTree(const ClusterTree& tree, const PointGeometry& geometry,
+            const SegmentationParameters& params, StageTimings* timings)
+{
+  return segmentTreeOfCloud(tree, geometry, params, timings, noiseToSpacing(geometry, params));
 }
 
 PipelineResult

@@ -11,6 +11,7 @@
 #include <pcl_hierarchical_seg/core/inlier_test.h>
 #include <pcl_hierarchical_seg/core/neighbour_graph.h>
 
+#include <functional>
 #include <vector>
 
 namespace hps {
@@ -26,6 +27,30 @@ std::size_t
 mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
                          std::size_t min_points = 0);
+
+/// Judges the union of two adjacent segments for the join loop below: `joined` holds the
+/// members of segment `a` (its first `size_a` entries) and then those of `b`.
+using UnionTest = std::function<bool(const std::vector<PointIndex>& joined, std::size_t size_a,
+                                     std::uint32_t a, std::uint32_t b)>;
+
+/// The join loop of mergeExplainedNeighbours with any test of a union (the order, the
+/// retries only after a change and the labels as documented there).
+std::size_t
+joinNeighbours(const PointData& data, const NeighbourGraph& graph,
+               std::vector<std::uint32_t>& labels, std::size_t min_points,
+               const UnionTest& union_passes);
+
+/// Joins adjacent segments as mergeExplainedNeighbours does, but reads the normals relative
+/// to the parts: the union must pass the inlier test's distances, its primitive may disagree
+/// (beyond options.max_normal_angle) with more of the points' normals than the two
+/// segments' own primitives do by at most `normal_margin` of the union's weight, and the
+/// description length (when the options ask) must prefer it whole. For normals that are wrong
+/// on whole pieces of a face (the pieces then fail the normal test with any primitive, their
+/// own included), where the absolute test keeps the pieces apart.
+std::size_t
+mergeNeighboursByDistance(const PointData& data, const NeighbourGraph& graph,
+                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
+                          double normal_margin, std::size_t min_points = 0);
 
 /// Labels of segments with fewer than `min_points` points (candidates to dissolve).
 std::vector<bool>
