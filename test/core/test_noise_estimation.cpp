@@ -134,3 +134,44 @@ TEST(NoiseEstimation, ACleanCloudMakesItsProvisionalSegmentationOnFewerPoints)
   p.provisional_points = 20000; // the smaller wins
   EXPECT_EQ(hps::provisionalSubsampleSize(g, p), 20000u);
 }
+
+// updateQuadricResiduals: normals flipped keep their residuals to the last bit, changed ones
+// are recomputed; the result is quadricResiduals of the new normals exactly.
+TEST(NoiseEstimation, UpdatedResidualsAreThoseOfTheNewNormals)
+{
+  const NoisyPlane p = noisyPlane(3000, 0.01, 5);
+  const hps::KnnTable table = hps::computeKnnTable(p.positions, 20);
+  hps::NormalEstimationParams np;
+  np.k = 20;
+  std::vector<Eigen::Vector3d> normals = hps::estimateNormals(p.positions, table, np).normals;
+  const std::vector<double> before = hps::quadricResiduals(p.positions, normals, table, 20);
+  std::vector<char> changed(normals.size(), 0);
+  std::size_t flipped = 0, tilted = 0;
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    if (i % 3 == 0) {
+      normals[i] = -normals[i];
+      ++flipped;
+    } else if (i % 7 == 0) {
+      normals[i] = (normals[i] + Eigen::Vector3d(0.3, 0, 0)).normalized();
+      changed[i] = 1;
+      ++tilted;
+    }
+  }
+  const std::vector<double> expected = hps::quadricResiduals(p.positions, normals, table, 20);
+  const std::vector<double> updated =
+      hps::updateQuadricResiduals(p.positions, normals, table, 20, before, changed);
+  ASSERT_EQ(updated.size(), expected.size());
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(std::isnan(updated[i]), std::isnan(expected[i])) << i;
+    if (!std::isnan(expected[i])) {
+      EXPECT_EQ(updated[i], expected[i]) << i; // bit for bit
+    }
+    differing += before[i] != expected[i];
+  }
+  // The tilted normals did change their residuals (the test would pass on a no-op otherwise).
+  EXPECT_GT(differing, tilted / 2);
+  EXPECT_GT(flipped, 0u);
+  EXPECT_THROW(hps::updateQuadricResiduals(p.positions, normals, table, 20, before, {}),
+               std::invalid_argument);
+}

@@ -10,7 +10,7 @@ std::size_t
 sharpenNormals(const std::vector<Eigen::Vector3d>& positions,
                std::vector<Eigen::Vector3d>& normals,
                const std::vector<double>& plane_residuals, const KnnTable& table, std::size_t k,
-               double tolerance, int threads)
+               double tolerance, int threads, std::vector<char>* changed_points)
 {
   requireTableOf(table, positions, "sharpenNormals");
   requireNormals(normals, positions.size(), "sharpenNormals");
@@ -18,6 +18,8 @@ sharpenNormals(const std::vector<Eigen::Vector3d>& positions,
     throw std::invalid_argument("sharpenNormals: one plane residual per point is needed");
   const std::size_t cols = table.columnsFor(k);
   const std::vector<Eigen::Vector3d> before = normals;
+  if (changed_points)
+    changed_points->assign(positions.size(), 0);
   const int nthreads = threads > 0 ? threads : omp_get_max_threads();
   std::size_t changed = 0;
 #pragma omp parallel for schedule(static) num_threads(nthreads) reduction(+ : changed)
@@ -38,6 +40,8 @@ sharpenNormals(const std::vector<Eigen::Vector3d>& positions,
       normals[i] =
           before[best].dot(before[i]) >= 0 ? before[best] : Eigen::Vector3d(-before[best]);
       ++changed;
+      if (changed_points)
+        (*changed_points)[i] = 1;
     }
   }
   return changed;

@@ -218,12 +218,15 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   // The noise level of the PCA normals, measured once for the wide or spread normals and
   // sharpening.
   double pca_noise = -1;
+  // The PCA normals' quadric residuals, while the normals differ from them only where the
+  // sharpening changes them (`sharpened`): the final residuals then recompute those points.
+  std::vector<double> pca_residuals;
+  std::vector<char> sharpened;
   int spread_rounds = 0; // 2 or more: the normals are spread, the noise level set here
   const bool wide = params.k_normals_wide > np.k && params.k_normals_wide < n;
   if (!input_normals && (wide || params.normal_spread_ratio > 0)) {
-    std::vector<double> pca_residuals =
-        quadricResiduals(g.data.positions, estimate.normals, table,
-                         table.columnsFor(params.k_normals), params.threads);
+    pca_residuals = quadricResiduals(g.data.positions, estimate.normals, table,
+                                     table.columnsFor(params.k_normals), params.threads);
     pca_noise = noiseLevel(pca_residuals);
     const double cloud_noise =
         params.normal_spread_ratio > 0
@@ -237,6 +240,7 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
       // cloud is dense): measured with the spread normals it came out lower, 1.67e-3 for
       // 2.0e-3 on noisy stepped_shaft at 1,000,000 points, and the tolerances with it.
       g.quadric_residuals = std::move(pca_residuals);
+      pca_residuals.clear();
       g.noise_level = pca_noise = cloud_noise;
       spreadNormals(g.data.positions, table, np, spread_rounds, estimate);
     } else if (wide && pca_noise > kWideNormalsMinNoise * g.spacing) {
@@ -253,6 +257,7 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
       wp.k_wide = params.k_normals_wide;
       widenNormals(g.data.positions, wide_table, wp, estimate);
       pca_noise = -1; // other normals, another noise level
+      pca_residuals.clear();
     }
   }
   g.plane_residuals = std::move(estimate.plane_residuals);
@@ -279,7 +284,7 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
                                                        params.threads));
       sharpenNormals(g.data.positions, g.data.normals, g.plane_residuals, table,
                      table.columnsFor(params.k_normals), std::max(2.0 * noise, 1e-6),
-                     params.threads);
+                     params.threads, pca_residuals.empty() ? nullptr : &sharpened);
     }
     t.normals += lap(clock);
     NormalOrientationParams orientation;
@@ -289,8 +294,14 @@ computePointGeometry(std::vector<Eigen::Vector3d> framed_positions,
   }
 
   if (spread_rounds < 2) {
-    g.quadric_residuals = quadricResiduals(g.data.positions, g.data.normals, table,
-                                           table.columnsFor(params.k_normals), params.threads);
+    // Orientation only flips normals, which leaves their residuals as they were.
+    g.quadric_residuals =
+        !pca_residuals.empty() && sharpened.size() == n
+            ? updateQuadricResiduals(g.data.positions, g.data.normals, table,
+                                     table.columnsFor(params.k_normals),
+                                     std::move(pca_residuals), sharpened, params.threads)
+            : quadricResiduals(g.data.positions, g.data.normals, table,
+                               table.columnsFor(params.k_normals), params.threads);
     g.noise_level = noiseLevel(g.quadric_residuals);
     // On a dense noisy cloud the k_normals neighbourhoods are too small for the noise and the
     // quadrics follow it: measured again on a subsample sparse enough (at 300,000 points

@@ -27,6 +27,16 @@ quadricResiduals(const std::vector<Eigen::Vector3d>& positions,
                  const std::vector<Eigen::Vector3d>& normals, const KnnTable& table,
                  std::size_t k, int threads = 0);
 
+/// quadricResiduals after the normals changed at the points flagged in `changed` only, the
+/// others being the same or opposite (their residuals are then the same to the last bit):
+/// `previous` (quadricResiduals of the earlier normals, same table and k) with the flagged
+/// points recomputed. The sharpened, oriented PCA normals change near edges only.
+std::vector<double>
+updateQuadricResiduals(const std::vector<Eigen::Vector3d>& positions,
+                       const std::vector<Eigen::Vector3d>& normals, const KnnTable& table,
+                       std::size_t k, std::vector<double> previous,
+                       const std::vector<char>& changed, int threads = 0);
+
 /// The cloud's noise level: the median of quadricResiduals (length units), 0 for an empty
 /// or degenerate cloud.
 double

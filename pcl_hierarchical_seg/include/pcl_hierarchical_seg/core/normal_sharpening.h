@@ -24,11 +24,12 @@ namespace hps {
 /// \param k neighbours considered (the first k columns of the table).
 /// \param tolerance how far (length units) a neighbour's plane may pass from the point;
 ///        about two noise levels.
+/// \param changed_points when given, set to 1 for each point whose normal changed, else 0.
 /// \return how many normals changed.
 std::size_t
 sharpenNormals(const std::vector<Eigen::Vector3d>& positions,
                std::vector<Eigen::Vector3d>& normals,
                const std::vector<double>& plane_residuals, const KnnTable& table, std::size_t k,
-               double tolerance, int threads = 0);
+               double tolerance, int threads = 0, std::vector<char>* changed_points = nullptr);
 
 } // namespace hps
