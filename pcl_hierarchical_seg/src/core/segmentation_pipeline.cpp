@@ -619,7 +619,7 @@ constexpr double kJoinNormalMargin = 0.05;
 // 100,000 points (0.2 and 0.34 of the spacing) the pass gains (docs/SEGMENTATION.md).
 constexpr double kJoinsAfterSplitsMaxNoiseRatio = 0.4;
 
-// The joins once more after the profile splits, on noisy clouds, with the normals read
+// The joins once more on noisy clouds, around the profile splits, with the normals read
 // relative to the parts (mergeNeighboursByDistance). By then the pieces of a narrow face have
 // their own right primitives but not the right normals: the normals the test reads are the
 // provisional primitives', and where the provisional segmentation merged a narrow face into
@@ -630,9 +630,9 @@ constexpr double kJoinsAfterSplitsMaxNoiseRatio = 0.4;
 // and the description length keeps apart what one primitive describes worse than two
 // (docs/SEGMENTATION.md "Joins after the profile splits").
 Segmentation
-joinAfterProfileSplits(const PointGeometry& geometry, Segmentation seg,
-                       const SegmentFitOptions& fit, const SegmentationParameters& params,
-                       const InlierTestOptions& test)
+joinWithRelativeNormals(const PointGeometry& geometry, Segmentation seg,
+                        const SegmentFitOptions& fit, const SegmentationParameters& params,
+                        const InlierTestOptions& test)
 {
   std::vector<std::uint32_t> labels = seg.labels;
   if (mergeNeighboursByDistance(geometry.data, geometry.graph, labels, test, kJoinNormalMargin,
@@ -725,14 +725,21 @@ segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
   }
   // Profile splits on noisy clouds only: their cause is the noise (a bevel and its land
   // within it of one cylinder); on clean clouds the cut separates such faces already.
+  // The relative joins before the profile splits as well: a split then sees the whole of a
+  // face its pieces hid (capsule_pin at 30,000 points 0.780 -> 0.809).
+  const bool relative_joins = joins && boundaryCutsApply(geometry, params) &&
+                              cloud_density < kJoinsAfterSplitsMaxNoiseRatio;
+  if (relative_joins) {
+    seg = joinWithRelativeNormals(geometry, std::move(seg), fit, params, test);
+    t.cut += lap(clock);
+  }
   if (params.cut == CutMethod::InlierTest && params.profile_splits &&
       boundaryCutsApply(geometry, params)) {
     seg = splitSegmentsOnProfiles(geometry, std::move(seg), fit, params, test);
     t.refinement += lap(clock);
   }
-  if (joins && boundaryCutsApply(geometry, params) &&
-      cloud_density < kJoinsAfterSplitsMaxNoiseRatio) {
-    seg = joinAfterProfileSplits(geometry, std::move(seg), fit, params, test);
+  if (relative_joins) {
+    seg = joinWithRelativeNormals(geometry, std::move(seg), fit, params, test);
     t.cut += lap(clock);
   }
   return seg;
