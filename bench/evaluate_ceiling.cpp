@@ -15,16 +15,30 @@
 #include <pcl_hierarchical_seg/core/segmentation_pipeline.h>
 #include <pcl_hierarchical_seg/generator/generator.h>
 
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "bench_args.h"
 
 namespace {
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using Point = bg::model::point<double, 3, bg::cs::cartesian>;
+using Entry = std::pair<Point, std::uint32_t>;
+
+Point
+toPoint(const Eigen::Vector3d& p)
+{
+  return Point(p.x(), p.y(), p.z());
+}
 
 struct Args
 {
@@ -98,46 +112,20 @@ nearestSurfaceLabels(const hps::generator::GeneratedModel& model, const Args& ar
   clean.seed = args.gen.seed + 1;
   const hps::generator::GeneratedModel surface =
       hps::generator::generateModel(model.name, clean);
-  // A hash grid of cells a few noise levels wide; the rings grow until a point is found and
-  // one ring beyond it is searched (a nearer point can lie in the next ring).
-  const double cell = std::max(4 * args.gen.noise, 1e-3) * model.bbox_diagonal;
-  const auto key = [](long long i, long long j, long long k) {
-    return (i * 73856093LL) ^ (j * 19349663LL) ^ (k * 83492791LL);
-  };
-  std::unordered_map<long long, std::vector<std::uint32_t>> grid;
-  const auto cellOf = [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(std::floor(p.x() / cell), std::floor(p.y() / cell),
-                           std::floor(p.z() / cell))
-        .cast<long long>()
-        .eval();
-  };
-  for (std::uint32_t i = 0; i < surface.points.positions.size(); ++i) {
-    const auto c = cellOf(surface.points.positions[i]);
-    grid[key(c.x(), c.y(), c.z())].push_back(i);
-  }
+  // Boost.Geometry's R-tree, as the core's component bridges use it, for the exact nearest.
+  std::vector<Entry> entries;
+  entries.reserve(surface.points.positions.size());
+  for (std::uint32_t i = 0; i < surface.points.positions.size(); ++i)
+    entries.emplace_back(toPoint(surface.points.positions[i]), i);
+  const bgi::rtree<Entry, bgi::rstar<16>> tree(entries.begin(), entries.end());
   std::vector<std::uint32_t> labels(model.labels.size(), hps::kUnlabelled);
+  std::vector<Entry> nearest;
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    const Eigen::Vector3d& p = model.points.positions[i];
-    const auto c = cellOf(p);
-    double best = INFINITY;
-    for (long long r = 1, last = 64; r <= last; ++r) {
-      for (long long a = c.x() - r; a <= c.x() + r; ++a)
-        for (long long b = c.y() - r; b <= c.y() + r; ++b)
-          for (long long d = c.z() - r; d <= c.z() + r; ++d) {
-            const auto it = grid.find(key(a, b, d));
-            if (it == grid.end())
-              continue;
-            for (const std::uint32_t q : it->second) {
-              const double d2 = (surface.points.positions[q] - p).squaredNorm();
-              if (d2 < best) {
-                best = d2;
-                labels[i] = surface.labels[q];
-              }
-            }
-          }
-      if (best < INFINITY && last == 64)
-        last = r + 1;
-    }
+    nearest.clear();
+    tree.query(bgi::nearest(toPoint(model.points.positions[i]), 1),
+               std::back_inserter(nearest));
+    if (!nearest.empty())
+      labels[i] = surface.labels[nearest.front().second];
   }
   return labels;
 }

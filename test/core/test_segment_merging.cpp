@@ -1,5 +1,5 @@
 // Tests of the joins of adjacent segments (core/segment_merging.h): the absolute normal test
-// of mergeExplainedNeighbours against the relative one of mergeNeighboursByDistance.
+// of mergeExplainedNeighbours against the relative one of mergeNeighboursWithRelativeNormals.
 #include <pcl_hierarchical_seg/core/neighbour_graph.h>
 #include <pcl_hierarchical_seg/core/segment_merging.h>
 
@@ -56,7 +56,9 @@ TEST(SegmentMerging, PiecesOfAFaceWithWrongNormalsJoinByDistance)
   EXPECT_EQ(hps::mergeExplainedNeighbours(data, graph, absolute, testOptions(1e-3)), 0u);
   EXPECT_EQ(absolute, labels);
   // ... but each piece's own plane disagrees with as many, so the relative test joins them.
-  EXPECT_EQ(hps::mergeNeighboursByDistance(data, graph, relative, testOptions(1e-3), 0.05), 1u);
+  EXPECT_EQ(
+      hps::mergeNeighboursWithRelativeNormals(data, graph, relative, testOptions(1e-3), 0.05),
+      1u);
   for (const std::uint32_t l : relative)
     EXPECT_EQ(l, relative.front());
 }
@@ -85,9 +87,9 @@ TEST(SegmentMerging, AUnionWhoseNormalsDisagreeMoreThanItsPartsIsRefused)
   hps::InlierTestOptions options = testOptions(0.15); // tolerance 4 x 0.15
   options.fit.primitives = hps::maskOf(hps::PrimitiveType::Plane);
   std::vector<std::uint32_t> strict = labels, loose = labels;
-  EXPECT_EQ(hps::mergeNeighboursByDistance(data, graph, strict, options, 0.05), 0u);
+  EXPECT_EQ(hps::mergeNeighboursWithRelativeNormals(data, graph, strict, options, 0.05), 0u);
   EXPECT_EQ(strict, labels);
   // Without the relative check (any number of disagreeing normals allowed) they would join:
   // the check, not the distances, is what keeps them apart.
-  EXPECT_EQ(hps::mergeNeighboursByDistance(data, graph, loose, options, 1.0), 1u);
+  EXPECT_EQ(hps::mergeNeighboursWithRelativeNormals(data, graph, loose, options, 1.0), 1u);
 }

@@ -129,9 +129,10 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
 }
 
 std::size_t
-mergeNeighboursByDistance(const PointData& data, const NeighbourGraph& graph,
-                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
-                          double normal_margin, std::size_t min_points)
+mergeNeighboursWithRelativeNormals(const PointData& data, const NeighbourGraph& graph,
+                                   std::vector<std::uint32_t>& labels,
+                                   const InlierTestOptions& options, double normal_margin,
+                                   std::size_t min_points)
 {
   InlierTestOptions by_distance = options;
   by_distance.normal_fraction = 0; // the normals are read below, against the parts' own fits

@@ -22,7 +22,8 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
   // A plane within the floor is the choice whatever the other types fit (a richer type must
   // lower the floored residual by a factor, selectPrimitive): the curved fits and their
   // polish are skipped. On a noise-free cloud that is every planar node and segment.
-  const double floor2 = selection.residual_floor * selection.residual_floor * weightSum(points);
+  const double weight = weightSum(points); // O(n) with splat weights: once, not a type
+  const double floor2 = selection.residual_floor * selection.residual_floor * weight;
   if ((options.primitives & maskOf(PrimitiveType::Plane)) &&
       selection.max_residual_ratio <= 1) {
     const PrimitiveFit flat = fitWithResidual(PrimitiveType::Plane, points);
@@ -58,12 +59,12 @@ fitSegmentOnce(const PointSubset& points, const SegmentFitOptions& options)
     if (options.geometric_refinement && fits[t].ok())
       fits[t].residual = refineGeometrically(fits[t].primitive, points, quick);
     if (choice_final_within_floor) {
-      const int so_far = selectPrimitive(fits, weightSum(points), points.size, selection);
+      const int so_far = selectPrimitive(fits, weight, points.size, selection);
       if (so_far >= 0 && fits[so_far].residual <= floor2)
         break;
     }
   }
-  const int chosen = selectPrimitive(fits, weightSum(points), points.size, selection);
+  const int chosen = selectPrimitive(fits, weight, points.size, selection);
   if (chosen < 0)
     return PrimitiveFit{};
   PrimitiveFit fit = fits[chosen];

@@ -607,36 +607,37 @@ splitSegmentsOnProfiles(const PointGeometry& geometry, Segmentation seg,
 }
 
 // How many more of a union's points (a fraction of them) may have normals off its primitive
-// than the two segments' own primitives have, in the joins after the profile splits: 0.05
-// and 0.1 measured alike on the noisy parts (30k, ten weakest: 0.856 both; 1: the same), 0.05
-// best on Fit4CAD (0.791, 0.1: 0.790, no limit: 0.783, PC113 0.902 -> 0.606 in 6 segments).
+// than the two segments' own primitives have, in the relative joins around the profile splits:
+// 0.05 and 0.1 measured alike on the noisy parts (30k, ten weakest: 0.856 both; 1: the same),
+// 0.05 best on Fit4CAD (0.791, 0.1: 0.790, no limit: 0.783, PC113 0.902 -> 0.606 in 6
+// segments).
 constexpr double kJoinNormalMargin = 0.05;
-// The joins after the profile splits stop where the noise reaches this fraction of the point
+// The relative joins stop where the noise reaches this fraction of the point
 // spacing (the spread normals' regime, D48, begins at 0.4 at the default ratio): on dense
 // noisy clouds the segments of two faces of one primitive touch through stray arcs across
 // the feature between them. capsule_pin at 300,000 points with 0.2 % noise (0.6 of the
 // spacing): 0.713 -> 0.549, its two shank faces joined across the groove; at 30,000 and
 // 100,000 points (0.2 and 0.34 of the spacing) the pass gains (docs/SEGMENTATION.md).
-constexpr double kJoinsAfterSplitsMaxNoiseRatio = 0.4;
+constexpr double kRelativeJoinsMaxNoiseRatio = 0.4;
 
 // The joins once more on noisy clouds, around the profile splits, with the normals read
-// relative to the parts (mergeNeighboursByDistance). By then the pieces of a narrow face have
-// their own right primitives but not the right normals: the normals the test reads are the
-// provisional primitives', and where the provisional segmentation merged a narrow face into
-// its neighbour its points kept the neighbour's (capsule_pin's groove wall: two planes
+// relative to the parts (mergeNeighboursWithRelativeNormals). By then the pieces of a narrow
+// face have their own right primitives but not the right normals: the normals the test reads
+// are the provisional primitives', and where the provisional segmentation merged a narrow face
+// into its neighbour its points kept the neighbour's (capsule_pin's groove wall: two planes
 // within 1 degree of the true one, half of their points' normals more than 25 degrees off
 // it), so no union of the pieces passes the absolute normal test. The relative one asks only
 // that the union's primitive disagree with the normals little more than the pieces' own do,
 // and the description length keeps apart what one primitive describes worse than two
-// (docs/SEGMENTATION.md "Joins after the profile splits").
+// (docs/SEGMENTATION.md "Joins after the profile splits on noisy clouds").
 Segmentation
 joinWithRelativeNormals(const PointGeometry& geometry, Segmentation seg,
                         const SegmentFitOptions& fit, const SegmentationParameters& params,
                         const InlierTestOptions& test)
 {
   std::vector<std::uint32_t> labels = seg.labels;
-  if (mergeNeighboursByDistance(geometry.data, geometry.graph, labels, test, kJoinNormalMargin,
-                                3) == 0)
+  if (mergeNeighboursWithRelativeNormals(geometry.data, geometry.graph, labels, test,
+                                         kJoinNormalMargin, 3) == 0)
     return seg;
   // A segment the joins did not touch keeps its type (a profile split's part was fitted
   // within the types it was judged as); a joined one is fitted freely.
@@ -728,7 +729,7 @@ segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
   // The relative joins before the profile splits as well: a split then sees the whole of a
   // face its pieces hid (capsule_pin at 30,000 points 0.780 -> 0.809).
   const bool relative_joins = joins && boundaryCutsApply(geometry, params) &&
-                              cloud_density < kJoinsAfterSplitsMaxNoiseRatio;
+                              cloud_density < kRelativeJoinsMaxNoiseRatio;
   if (relative_joins) {
     seg = joinWithRelativeNormals(geometry, std::move(seg), fit, params, test);
     t.cut += lap(clock);

@@ -48,9 +48,10 @@ joinNeighbours(const PointData& data, const NeighbourGraph& graph,
 /// on whole pieces of a face (the pieces then fail the normal test with any primitive, their
 /// own included), where the absolute test keeps the pieces apart.
 std::size_t
-mergeNeighboursByDistance(const PointData& data, const NeighbourGraph& graph,
-                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
-                          double normal_margin, std::size_t min_points = 0);
+mergeNeighboursWithRelativeNormals(const PointData& data, const NeighbourGraph& graph,
+                                   std::vector<std::uint32_t>& labels,
+                                   const InlierTestOptions& options, double normal_margin,
+                                   std::size_t min_points = 0);
 
 /// Labels of segments with fewer than `min_points` points (candidates to dissolve).
 std::vector<bool>
