@@ -51,6 +51,7 @@ refine: true                   # run Algorithm 2 on the cut segments
 refinement_rounds: 4           # rounds of Algorithm 2 at most
 refinement_margin: 1           # Algorithm 2: a point moves only if closer by this many segment RMS residuals
 boundary_smoothing: 0.25      # noisy clouds, after Algorithm 2: price of a k-NN arc between two segments (0: off)
+tangent_boundaries: true       # noisy clouds: a tangent join's boundary goes to the middle of the band the noise hides it in
 geometric_polish: true         # Levenberg-Marquardt polish of each segment's primitive
 
 threads: 0                     # OpenMP threads (0: all cores)

@@ -100,6 +100,9 @@ const Field kFields[] = {
     "Algorithm 2: a point moves only if closer by this many segment RMS residuals" },
   { "boundary_smoothing", &P::boundary_smoothing,
     "after Algorithm 2: price of an arc between two segments (0: off)" },
+  { "tangent_boundaries", &P::tangent_boundaries,
+    "noisy clouds: a tangent join's boundary goes to the middle of the band the noise hides it "
+    "in" },
   { "geometric_polish", &P::geometric_polish,
     "Levenberg-Marquardt polish of each segment's primitive" },
   { "threads", &P::threads, "OpenMP threads (0: all cores)" },

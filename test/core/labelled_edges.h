@@ -3,9 +3,11 @@
 // (Algorithm 2, label smoothing).
 #include <pcl_hierarchical_seg/core/neighbour_graph.h>
 #include <pcl_hierarchical_seg/core/point_subset.h>
+#include <pcl_hierarchical_seg/core/primitive.h>
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -62,6 +64,55 @@ roundedEdge(std::mt19937_64& rng, double radius, double length, double sigma, in
     r.truth.push_back(label);
   }
   return r;
+}
+
+/// The true primitives of roundedEdge(radius): top plane, fillet (its radius off by
+/// `fillet_bias`, as a fit's can be), side plane.
+inline std::vector<std::optional<hps::Primitive>>
+roundedEdgePrimitives(double radius, double fillet_bias = 0)
+{
+  hps::Plane top, side;
+  top.normal = Eigen::Vector3d::UnitZ();
+  top.d = 0;
+  side.normal = Eigen::Vector3d::UnitX();
+  side.d = -radius;
+  hps::Cylinder fillet;
+  fillet.axis_point = Eigen::Vector3d(0, 0, -radius);
+  fillet.axis_dir = Eigen::Vector3d::UnitY();
+  fillet.radius = radius + fillet_bias;
+  return { hps::Primitive(top), hps::Primitive(fillet), hps::Primitive(side) };
+}
+
+/// How many points are off their true face.
+inline std::size_t
+wrongLabels(const std::vector<std::uint32_t>& labels, const std::vector<std::uint32_t>& truth)
+{
+  std::size_t wrong = 0;
+  for (std::size_t p = 0; p < labels.size(); ++p)
+    wrong += labels[p] != truth[p];
+  return wrong;
+}
+
+/// `relabel(data, graph, labels)` run on the edge's points taken in `order` (a permutation),
+/// starting from `start` (in the edge's order); its labels put back in the edge's order. The
+/// tests that the input's order changes nothing compare two orders' results.
+template <class Relabel>
+std::vector<std::uint32_t>
+relabelledInOrder(const Roof& edge, const std::vector<std::uint32_t>& start,
+                  const std::vector<std::size_t>& order, Relabel relabel)
+{
+  hps::PointData data;
+  std::vector<std::uint32_t> labels;
+  for (const std::size_t i : order) {
+    data.positions.push_back(edge.data.positions[i]);
+    labels.push_back(start[i]);
+  }
+  const hps::NeighbourGraph graph = tenNeighbourGraph(data.positions);
+  relabel(data, graph, labels);
+  std::vector<std::uint32_t> in_edge_order(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    in_edge_order[order[k]] = labels[k];
+  return in_edge_order;
 }
 
 } // namespace hps_test

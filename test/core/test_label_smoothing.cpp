@@ -19,22 +19,6 @@
 using namespace hps_test;
 
 namespace {
-/// The true primitives of roundedEdge(radius): top plane, fillet, side plane.
-std::vector<std::optional<hps::Primitive>>
-roundedEdgePrimitives(double radius)
-{
-  hps::Plane top, side;
-  top.normal = Eigen::Vector3d::UnitZ();
-  top.d = 0;
-  side.normal = Eigen::Vector3d::UnitX();
-  side.d = -radius;
-  hps::Cylinder fillet;
-  fillet.axis_point = Eigen::Vector3d(0, 0, -radius);
-  fillet.axis_dir = Eigen::Vector3d::UnitY();
-  fillet.radius = radius;
-  return { hps::Primitive(top), hps::Primitive(fillet), hps::Primitive(side) };
-}
-
 /// Each point's nearest primitive: the labels a point's own distances give.
 std::vector<std::uint32_t>
 nearestLabels(const hps::PointData& data, const std::vector<std::optional<hps::Primitive>>& p)
@@ -53,14 +37,6 @@ nearestLabels(const hps::PointData& data, const std::vector<std::optional<hps::P
   return labels;
 }
 
-std::size_t
-wrongLabels(const std::vector<std::uint32_t>& labels, const std::vector<std::uint32_t>& truth)
-{
-  std::size_t wrong = 0;
-  for (std::size_t p = 0; p < labels.size(); ++p)
-    wrong += labels[p] != truth[p];
-  return wrong;
-}
 } // namespace
 
 TEST(LabelSmoothing, PlacesANoisyTangentBoundaryByItsNeighbourhood)
@@ -156,17 +132,13 @@ TEST(LabelSmoothing, SameLabelsInAnyInputOrder)
   const auto primitives = roundedEdgePrimitives(radius);
   hps::LabelSmoothingOptions options;
   options.noise_level = sigma;
+  const std::vector<std::uint32_t> nearest = nearestLabels(edge.data, primitives);
   const auto smoothed = [&](const std::vector<std::size_t>& order) {
-    hps::PointData data;
-    for (const std::size_t i : order)
-      data.positions.push_back(edge.data.positions[i]);
-    const hps::NeighbourGraph graph = tenNeighbourGraph(data.positions);
-    std::vector<std::uint32_t> labels = nearestLabels(data, primitives);
-    hps::smoothLabels(data, graph, primitives, labels, options);
-    std::vector<std::uint32_t> in_input_order(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k)
-      in_input_order[order[k]] = labels[k];
-    return in_input_order;
+    return relabelledInOrder(edge, nearest, order,
+                             [&](const hps::PointData& data, const hps::NeighbourGraph& graph,
+                                 std::vector<std::uint32_t>& labels) {
+                               hps::smoothLabels(data, graph, primitives, labels, options);
+                             });
   };
   std::vector<std::size_t> order(edge.data.size());
   std::iota(order.begin(), order.end(), 0);

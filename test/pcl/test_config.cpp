@@ -62,6 +62,7 @@ unusualParameters()
   p.refinement_rounds = 2;
   p.refinement_margin = 0.25;
   p.boundary_smoothing = 0.75;
+  p.tangent_boundaries = !p.tangent_boundaries;
   p.geometric_polish = !p.geometric_polish;
   p.threads = 3;
   return p;

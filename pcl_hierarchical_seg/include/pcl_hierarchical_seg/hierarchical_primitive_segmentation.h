@@ -318,6 +318,19 @@ public:
   {
     return params_.boundary_smoothing;
   }
+  /// On noisy clouds, the boundary of a tangent join (a pipe's leg and its bend, a fillet and
+  /// its face) goes to the middle of the band where the two primitives lie within the noise
+  /// of each other (core/tangent_boundaries.h; default on).
+  void
+  setTangentBoundaries(bool on)
+  {
+    params_.tangent_boundaries = on;
+  }
+  bool
+  getTangentBoundaries() const
+  {
+    return params_.tangent_boundaries;
+  }
   /// On noisy clouds, a cylinder, cone or torus segment is split into the two or three
   /// faces of its profile's straight pieces (a bevel and its land, a countersink and its
   /// bore) when they describe it better (core/segment_splitting.h; default on).

@@ -11,6 +11,7 @@
 #include <pcl_hierarchical_seg/core/spatial_order.h>
 #include <pcl_hierarchical_seg/core/splat_weights.h>
 #include <pcl_hierarchical_seg/core/superpoints.h>
+#include <pcl_hierarchical_seg/core/tangent_boundaries.h>
 
 #include <algorithm>
 #include <chrono>
@@ -400,6 +401,12 @@ adoptProvisionalPrimitiveNormals(PointGeometry& g, const SegmentationParameters&
   // preset 20 segments against 13, the milk carton 113 against 104), for 0.3 s more at
   // 100,000 noisy points (docs/SEGMENTATION.md).
   provisional.boundary_smoothing = 0;
+  // Nor the tangent boundaries. With them here as well the generator's noisy parts gained a
+  // little more (30k 0.917 -> 0.918, 100k 0.923 -> 0.926: pipe_elbow's normals then come from
+  // the right primitive on both sides of its joins), but the stereo mug scene's table, warped
+  // within the noise of a cylinder of its own size, came out a cylinder of 116,841 points, and
+  // the depth camera's curvsurf_sample and the milk carton in 5 segments more each.
+  provisional.tangent_boundaries = false;
   const double passes = pass_count;
   // A large cloud's subsample is chosen, and its graph built, once: only its normals change
   // from pass to pass.
@@ -612,12 +619,13 @@ splitSegmentsOnProfiles(const PointGeometry& geometry, Segmentation seg,
 // 0.05 best on Fit4CAD (0.791, 0.1: 0.790, no limit: 0.783, PC113 0.902 -> 0.606 in 6
 // segments).
 constexpr double kJoinNormalMargin = 0.05;
-// The relative joins stop where the noise reaches this fraction of the point
-// spacing (the spread normals' regime, D48, begins at 0.4 at the default ratio): on dense
-// noisy clouds the segments of two faces of one primitive touch through stray arcs across
-// the feature between them. capsule_pin at 300,000 points with 0.2 % noise (0.6 of the
+// The relative joins (and the tangent boundaries) stop where the noise reaches this fraction
+// of the point spacing (the spread normals' regime, D48, begins at 0.4 at the default ratio):
+// on dense noisy clouds the segments of two faces of one primitive touch through stray arcs
+// across the feature between them. capsule_pin at 300,000 points with 0.2 % noise (0.6 of the
 // spacing): 0.713 -> 0.549, its two shank faces joined across the groove; at 30,000 and
-// 100,000 points (0.2 and 0.34 of the spacing) the pass gains (docs/SEGMENTATION.md).
+// 100,000 points (0.2 and 0.34 of the spacing) the pass gains (docs/SEGMENTATION.md). The
+// tangent boundaries there led to the same failure (below).
 constexpr double kRelativeJoinsMaxNoiseRatio = 0.4;
 
 // The joins once more on noisy clouds, around the profile splits, with the normals read
@@ -652,6 +660,36 @@ joinWithRelativeNormals(const PointGeometry& geometry, Segmentation seg,
   std::vector<NodeId> nodes = nodesOf(seg);
   nodes.resize(count, kNoNode);
   forgetMovedNodes(seg.labels, labels, nodes);
+  return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, types);
+}
+
+// Tangent joins' boundaries to the middle of their bands (tangent_boundaries.h), at the
+// defaults there. Band widths of 0.3, 0.5, 0.7, 1 and 2 noise levels measured 0.915, 0.918,
+// 0.916, 0.917, 0.915 on the generator's 21 noisy parts (30k, with the pass in the
+// provisional segmentations too; pipe_elbow 0.865, 0.900, 0.894, 0.894, 0.868); tangency
+// within 6, 10 or 17 degrees 0.917, 0.918, 0.918 (17: ball_stud 0.878 -> 0.875, and a
+// crease's offset is no longer free of the noise).
+Segmentation
+placeTangentJoins(const PointGeometry& geometry, Segmentation seg, const SegmentFitOptions& fit,
+                  const SegmentationParameters& params, double noise_level)
+{
+  TangentBoundaryOptions options;
+  options.noise_level = noise_level;
+  std::vector<std::optional<Primitive>> primitives(seg.segments.size());
+  for (std::size_t s = 0; s < seg.segments.size(); ++s)
+    if (seg.segments[s].fit.ok())
+      primitives[s] = seg.segments[s].fit.primitive;
+  std::vector<std::uint32_t> labels = seg.labels;
+  if (placeTangentBoundaries(geometry.data, geometry.graph, primitives, labels, options)
+          .moved == 0)
+    return seg;
+  std::vector<NodeId> nodes = nodesOf(seg);
+  forgetMovedNodes(seg.labels, labels, nodes);
+  // The segments keep their types: only their boundaries moved.
+  std::vector<PrimitiveMask> types(seg.segments.size(), params.primitives);
+  for (std::size_t l = 0; l < seg.segments.size(); ++l)
+    if (seg.segments[l].fit.ok())
+      types[l] = maskOf(seg.segments[l].fit.type());
   return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, types);
 }
 
@@ -722,6 +760,14 @@ segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
   t.fitting += lap(clock);
   if (params.boundary_smoothing > 0 && boundaryCutsApply(geometry, params)) {
     seg = smoothSegmentBoundaries(geometry, std::move(seg), fit, params, test.noise_level);
+    t.refinement += lap(clock);
+  }
+  // Not on dense noisy clouds, as the relative joins below: at 300,000 points (noise 0.6 of the
+  // spacing) rounded_box rose 0.799 -> 0.859, but capsule_pin's two shank faces, one cylinder,
+  // were joined across the groove (0.713 -> 0.506) and eight weak parts fell 0.854 -> 0.832.
+  if (params.tangent_boundaries && boundaryCutsApply(geometry, params) &&
+      cloud_density < kRelativeJoinsMaxNoiseRatio) {
+    seg = placeTangentJoins(geometry, std::move(seg), fit, params, test.noise_level);
     t.refinement += lap(clock);
   }
   // Profile splits on noisy clouds only: their cause is the noise (a bevel and its land

@@ -183,6 +183,12 @@ struct SegmentationParameters
   /// point's data terms. 0: off. Measured on the generator's noisy parts: 0.847 -> 0.883 mean
   /// mIoU (DECISIONS D46).
   double boundary_smoothing = 0.25;
+  /// On a noisy cloud (noise under 0.4 of the spacing), after the final boundary cuts, the
+  /// boundary of a tangent join goes to the middle of the band where its two primitives lie
+  /// within half a noise level of each other (tangent_boundaries.h), where the cuts cannot
+  /// tell one place from another. Measured on the generator's noisy parts: 0.914 -> 0.917 mean
+  /// mIoU at 30,000 points (pipe_elbow 0.850 -> 0.886), 0.920 -> 0.923 at 100,000 (D51).
+  bool tangent_boundaries = true;
 
   int threads = 0; ///< <= 0: all cores
 };
