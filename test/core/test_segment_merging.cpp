@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace {
@@ -92,4 +93,53 @@ TEST(SegmentMerging, AUnionWhoseNormalsDisagreeMoreThanItsPartsIsRefused)
   // Without the relative check (any number of disagreeing normals allowed) they would join:
   // the check, not the distances, is what keeps them apart.
   EXPECT_EQ(hps::mergeNeighboursWithRelativeNormals(data, graph, loose, options, 1.0), 1u);
+}
+
+// A segment's candidate unions are tested several at a time; the first to pass in rank
+// order must join, as when they are tested one at a time. A strip A (label 0, the smallest)
+// on z = 0 has three neighbours: B (label 1, a plane tilted by 40 degrees, the longest shared
+// boundary: tested first, fails), and C and D (labels 2 and 3, on A's plane, one short edge
+// each: both pass). One thread joins A with whichever of C and D ranks first; so must three,
+// which test B, C and D at once.
+TEST(SegmentMerging, TheFirstPassingCandidateJoinsOnAnyNumberOfThreads)
+{
+  hps::PointData data;
+  std::vector<std::uint32_t> labels;
+  const double step = 0.05, tilt = std::tan(40 * kPi / 180);
+  const auto add = [&](double x, double y, double z, const Eigen::Vector3d& n,
+                       std::uint32_t l) {
+    data.positions.emplace_back(x, y, z);
+    data.normals.push_back(n);
+    labels.push_back(l);
+  };
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d tilted = Eigen::Vector3d(-tilt, 0, 1).normalized();
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 140; ++j) {
+      const double x = (i - 20) * step, y = (j - 40) * step;
+      if (x < 0 && y >= 0 && y < 3)
+        add(x, y, x * tilt, tilted, 1); // B: z = x tan 40
+      else if (x >= 0 && x < 0.2 && y >= 0 && y < 3)
+        add(x, y, 0, up, 0); // A
+      else if (x >= 0 && y >= 3)
+        add(x, y, 0, up, 2); // C
+      else if (x >= 0 && y < 0)
+        add(x, y, 0, up, 3); // D
+    }
+  const hps::NeighbourGraph graph = graphOf(data);
+  const auto joined = [&](int threads) {
+    std::vector<std::uint32_t> l = labels;
+    hps::mergeExplainedNeighbours(data, graph, l, testOptions(1e-3), 0, threads);
+    return l;
+  };
+  const std::vector<std::uint32_t> one = joined(1);
+  std::size_t a_joined = 0, b_kept = 0;
+  for (std::size_t p = 0; p < labels.size(); ++p) {
+    a_joined += labels[p] == 0 && one[p] != 0;
+    b_kept += labels[p] == 1 && one[p] == 1;
+  }
+  EXPECT_GT(a_joined, 0u); // A went to C or D
+  EXPECT_EQ(b_kept, static_cast<std::size_t>(std::count(labels.begin(), labels.end(), 1u)));
+  EXPECT_EQ(joined(3), one);
+  EXPECT_EQ(joined(2), one);
 }

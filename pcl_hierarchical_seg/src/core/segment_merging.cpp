@@ -4,14 +4,16 @@
 
 #include <algorithm>
 #include <map>
+#include <mutex>
 #include <numeric>
+#include <omp.h>
 
 namespace hps {
 
 std::size_t
 joinNeighbours(const PointData& data, const NeighbourGraph& graph,
                std::vector<std::uint32_t>& labels, std::size_t min_points,
-               const UnionTest& union_passes)
+               const UnionTest& union_passes, int threads)
 {
   const std::uint32_t count = labelCount(labels);
   std::vector<std::vector<PointIndex>> members(count);
@@ -42,8 +44,16 @@ joinNeighbours(const PointData& data, const NeighbourGraph& graph,
   // A pair's last failed test, with both sides' sizes then: retried only after a change.
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::pair<std::size_t, std::size_t>> failed;
 
+  const int nthreads = std::max(threads > 0 ? threads : omp_get_max_threads(), 1);
+  const std::size_t batch = static_cast<std::size_t>(nthreads);
+  const auto unionOf = [&](std::uint32_t a, std::uint32_t b) {
+    std::vector<PointIndex> both = members[a];
+    both.insert(both.end(), members[b].begin(), members[b].end());
+    return both;
+  };
   std::size_t joins = 0;
-  std::vector<PointIndex> joined;
+  std::vector<std::uint32_t> untried;
+  std::vector<char> passed;
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<std::uint32_t> order;
@@ -67,19 +77,38 @@ joinNeighbours(const PointData& data, const NeighbourGraph& graph,
           return x.first > y.first;
         return place[members[x.second].front()] < place[members[y.second].front()];
       });
+      const auto sizesOf = [&](std::pair<std::uint32_t, std::uint32_t> key) {
+        return std::make_pair(members[key.first].size(), members[key.second].size());
+      };
+      untried.clear();
       for (const auto& [arcs, b] : ranked) {
         const auto key = std::minmax(a, b);
-        const auto sizes =
-            std::make_pair(members[key.first].size(), members[key.second].size());
         const auto it = failed.find(key);
-        if (it != failed.end() && it->second == sizes)
-          continue;
-        joined = members[a];
-        joined.insert(joined.end(), members[b].begin(), members[b].end());
-        if (!union_passes(joined, members[a].size(), a, b)) {
-          failed[key] = sizes;
-          continue;
+        if (it == failed.end() || it->second != sizesOf(key))
+          untried.push_back(b);
+      }
+      // The untried neighbours in rank order, a batch on every thread at once: the tests
+      // read only the member lists, which no test changes, so the first pass in rank order
+      // is the join that testing one at a time makes, and the tests after it in its batch
+      // are dropped untried. On the stereo mug scene, whose cut leaves thousands of fragments
+      // with several failing candidates each, the joins were half of the time.
+      std::uint32_t b = kUnlabelled;
+      for (std::size_t start = 0; start < untried.size() && b == kUnlabelled; start += batch) {
+        const std::size_t end = std::min(untried.size(), start + batch);
+        passed.assign(end - start, 0);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads) if (end - start > 1)
+        for (std::size_t i = start; i < end; ++i)
+          passed[i - start] =
+              union_passes(unionOf(a, untried[i]), members[a].size(), a, untried[i]);
+        for (std::size_t i = start; i < end && b == kUnlabelled; ++i) {
+          if (passed[i - start])
+            b = untried[i];
+          else
+            failed[std::minmax(a, untried[i])] = sizesOf(std::minmax(a, untried[i]));
         }
+      }
+      if (b != kUnlabelled) {
+        std::vector<PointIndex> joined = unionOf(a, b);
         const std::uint32_t keep = members[a].size() >= members[b].size() ? a : b;
         const std::uint32_t gone = keep == a ? b : a;
         owner[gone] = keep;
@@ -101,7 +130,6 @@ joinNeighbours(const PointData& data, const NeighbourGraph& graph,
         around[gone].clear();
         ++joins;
         changed = true;
-        break;
       }
     }
   }
@@ -114,7 +142,7 @@ joinNeighbours(const PointData& data, const NeighbourGraph& graph,
 std::size_t
 mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
-                         std::size_t min_points)
+                         std::size_t min_points, int threads)
 {
   const DescriptionLengthOptions mdl = descriptionLengthOptions(options);
   return joinNeighbours(
@@ -125,14 +153,15 @@ mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
           return false;
         return !options.use_description_length ||
                !compareSplit(data, joined.data(), joined.size(), size_a, mdl).splitIsBetter();
-      });
+      },
+      threads);
 }
 
 std::size_t
 mergeNeighboursWithRelativeNormals(const PointData& data, const NeighbourGraph& graph,
                                    std::vector<std::uint32_t>& labels,
                                    const InlierTestOptions& options, double normal_margin,
-                                   std::size_t min_points)
+                                   std::size_t min_points, int threads)
 {
   InlierTestOptions by_distance = options;
   by_distance.normal_fraction = 0; // the normals are read below, against the parts' own fits
@@ -140,14 +169,23 @@ mergeNeighboursWithRelativeNormals(const PointData& data, const NeighbourGraph& 
   // The weight of a set's points whose normals disagree with its own primitive; a segment's
   // members change only by growing, so its label and size name them.
   std::map<std::pair<std::uint32_t, std::size_t>, double> own_bent;
+  std::mutex own_bent_lock; // the union tests run on several threads
   const auto bentOf = [&](const PointIndex* points, std::size_t count) {
     const InlierTestResult r = testInliers(data, points, count, by_distance);
     return (1 - r.normal_fraction) * weightSum(PointSubset::of(data, points, count));
   };
   const auto ownBent = [&](std::uint32_t label, const PointIndex* points, std::size_t count) {
     const auto key = std::make_pair(label, count);
-    const auto it = own_bent.find(key);
-    return it != own_bent.end() ? it->second : own_bent[key] = bentOf(points, count);
+    {
+      const std::lock_guard<std::mutex> hold(own_bent_lock);
+      const auto it = own_bent.find(key);
+      if (it != own_bent.end())
+        return it->second;
+    }
+    // Computed outside the lock; two threads computing one key get the same value.
+    const double bent = bentOf(points, count);
+    const std::lock_guard<std::mutex> hold(own_bent_lock);
+    return own_bent[key] = bent;
   };
   return joinNeighbours(
       data, graph, labels, min_points,
@@ -164,7 +202,8 @@ mergeNeighboursWithRelativeNormals(const PointData& data, const NeighbourGraph& 
           return false;
         return !options.use_description_length ||
                !compareSplit(data, joined.data(), joined.size(), size_a, mdl).splitIsBetter();
-      });
+      },
+      threads);
 }
 
 std::vector<bool>

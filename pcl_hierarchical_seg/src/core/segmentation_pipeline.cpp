@@ -645,7 +645,7 @@ joinWithRelativeNormals(const PointGeometry& geometry, Segmentation seg,
 {
   std::vector<std::uint32_t> labels = seg.labels;
   if (mergeNeighboursWithRelativeNormals(geometry.data, geometry.graph, labels, test,
-                                         kJoinNormalMargin, 3) == 0)
+                                         kJoinNormalMargin, 3, params.threads) == 0)
     return seg;
   // A segment the joins did not touch keeps its type (a profile split's part was fitted
   // within the types it was judged as); a joined one is fitted freely.
@@ -742,7 +742,7 @@ segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
     t.refinement += lap(clock);
   }
   if (joins)
-    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
+    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3, params.threads);
   t.cut += lap(clock);
   refine();
   t.refinement += lap(clock);
@@ -753,7 +753,7 @@ segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
   // noisy cloud the boundary cuts below place them, and joins here measured no better there
   // (docs/SEGMENTATION.md "Joins after Algorithm 2").
   if (joins && !boundaryCutsApply(geometry, params))
-    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3);
+    mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3, params.threads);
   forgetMovedNodes(cut_labels, labels, cut);
   t.cut += lap(clock);
   Segmentation seg = makeSegmentation(geometry.data, labels, fit, 1.0, cut, params.threads);

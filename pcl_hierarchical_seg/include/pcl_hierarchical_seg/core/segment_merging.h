@@ -22,14 +22,17 @@ namespace hps {
 /// joins nothing, and a pair that failed is tried again only once one side has changed.
 /// Segments with fewer than `min_points` points take no part (they are fragments, left to
 /// dissolve). Labels are kept (a joined segment takes the label of the larger), so some
-/// labels may end up empty. Returns the number of joins.
+/// labels may end up empty. Returns the number of joins. A segment's candidate unions are
+/// tested `threads` at a time (<= 0: all cores), the first to pass in rank order joining:
+/// the joins are those of testing one at a time, whatever the threads.
 std::size_t
 mergeExplainedNeighbours(const PointData& data, const NeighbourGraph& graph,
                          std::vector<std::uint32_t>& labels, const InlierTestOptions& options,
-                         std::size_t min_points = 0);
+                         std::size_t min_points = 0, int threads = 0);
 
 /// Judges the union of two adjacent segments for the join loop below: `joined` holds the
-/// members of segment `a` (its first `size_a` entries) and then those of `b`.
+/// members of segment `a` (its first `size_a` entries) and then those of `b`. Called from
+/// several threads at once: it must be safe so.
 using UnionTest = std::function<bool(const std::vector<PointIndex>& joined, std::size_t size_a,
                                      std::uint32_t a, std::uint32_t b)>;
 
@@ -38,7 +41,7 @@ using UnionTest = std::function<bool(const std::vector<PointIndex>& joined, std:
 std::size_t
 joinNeighbours(const PointData& data, const NeighbourGraph& graph,
                std::vector<std::uint32_t>& labels, std::size_t min_points,
-               const UnionTest& union_passes);
+               const UnionTest& union_passes, int threads = 0);
 
 /// Joins adjacent segments as mergeExplainedNeighbours does, but reads the normals relative
 /// to the parts: the union must pass the inlier test's distances, its primitive may disagree
@@ -51,7 +54,7 @@ std::size_t
 mergeNeighboursWithRelativeNormals(const PointData& data, const NeighbourGraph& graph,
                                    std::vector<std::uint32_t>& labels,
                                    const InlierTestOptions& options, double normal_margin,
-                                   std::size_t min_points = 0);
+                                   std::size_t min_points = 0, int threads = 0);
 
 /// Labels of segments with fewer than `min_points` points (candidates to dissolve).
 std::vector<bool>
