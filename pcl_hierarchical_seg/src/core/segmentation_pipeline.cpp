@@ -499,6 +499,40 @@ nodesOf(const Segmentation& seg)
   return nodes;
 }
 
+// `seg` with its points relabelled `labels` by one of the passes below, refitted: a segment
+// that kept its points keeps the tree node it was cut as; `types` as makeSegmentation's.
+Segmentation
+relabelled(const PointGeometry& geometry, const Segmentation& seg,
+           const std::vector<std::uint32_t>& labels, const SegmentFitOptions& fit,
+           const SegmentationParameters& params, const std::vector<PrimitiveMask>& types = {})
+{
+  std::vector<NodeId> nodes = nodesOf(seg);
+  forgetMovedNodes(seg.labels, labels, nodes);
+  return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, types);
+}
+
+// Each segment's primitive by label (nullopt where nothing fitted).
+std::vector<std::optional<Primitive>>
+primitivesOf(const Segmentation& seg)
+{
+  std::vector<std::optional<Primitive>> primitives(seg.segments.size());
+  for (std::size_t s = 0; s < seg.segments.size(); ++s)
+    if (seg.segments[s].fit.ok())
+      primitives[s] = seg.segments[s].fit.primitive;
+  return primitives;
+}
+
+// Each segment's own type by label (`all` where nothing fitted), for a refit that keeps them.
+std::vector<PrimitiveMask>
+ownTypes(const Segmentation& seg, PrimitiveMask all)
+{
+  std::vector<PrimitiveMask> types(seg.segments.size(), all);
+  for (std::size_t s = 0; s < seg.segments.size(); ++s)
+    if (seg.segments[s].fit.ok())
+      types[s] = maskOf(seg.segments[s].fit.type());
+  return types;
+}
+
 // tau of the cuts' angle term: twice the spread of the measured normals about their segments'
 // primitives, from the median angle (for a Gaussian tilt of spread tau in two directions the
 // angle is Rayleigh-distributed, median 1.1774 tau). The median is the faces' interiors; the
@@ -547,19 +581,14 @@ smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
     // Each round on the last round's segments: their primitives, RMS and normals' spread.
     if (options.normals)
       options.normal_sigma = normalSpread(geometry.data, normals, seg);
-    std::vector<std::optional<Primitive>> primitives(seg.segments.size());
     options.label_noise_levels.assign(seg.segments.size(), 0.0);
-    for (std::size_t s = 0; s < seg.segments.size(); ++s) {
+    for (std::size_t s = 0; s < seg.segments.size(); ++s)
       options.label_noise_levels[s] = seg.segments[s].relative_rms; // of a unit diagonal
-      if (seg.segments[s].fit.ok())
-        primitives[s] = seg.segments[s].fit.primitive;
-    }
     std::vector<std::uint32_t> smoothed = seg.labels;
-    if (smoothLabels(geometry.data, geometry.graph, primitives, smoothed, options).moved == 0)
+    if (smoothLabels(geometry.data, geometry.graph, primitivesOf(seg), smoothed, options)
+            .moved == 0)
       break;
-    std::vector<NodeId> nodes = nodesOf(seg);
-    forgetMovedNodes(seg.labels, smoothed, nodes);
-    seg = makeSegmentation(geometry.data, smoothed, fit, 1.0, nodes, params.threads);
+    seg = relabelled(geometry, seg, smoothed, fit, params);
   }
   // A cut can leave a segment a few points (its others went to a neighbour): fragments
   // dissolve as after Algorithm 2 (rounds 0: the dissolution only).
@@ -572,9 +601,7 @@ smoothSegmentBoundaries(const PointGeometry& geometry, Segmentation seg,
     ro.max_rounds = 0;
     std::vector<std::uint32_t> labels = seg.labels;
     refineBoundaries(geometry.data, geometry.graph, labels, ro);
-    std::vector<NodeId> nodes = nodesOf(seg);
-    forgetMovedNodes(seg.labels, labels, nodes);
-    seg = makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads);
+    seg = relabelled(geometry, seg, labels, fit, params);
   }
   return seg;
 }
@@ -604,13 +631,10 @@ splitSegmentsOnProfiles(const PointGeometry& geometry, Segmentation seg,
   std::vector<PrimitiveMask> part_types;
   if (splitCompositeSegments(geometry.data, labels, test, options, &part_types) == 0)
     return seg;
-  std::vector<NodeId> nodes = nodesOf(seg);
-  nodes.resize(labelCount(labels), kNoNode);
-  forgetMovedNodes(seg.labels, labels, nodes);
   // The parts are fitted within the types they were judged as: fitted freely, the
   // countersinks' cone bands came out as spheres (the simplest type that explains a narrow
   // band; type accuracy of the ten weak noisy parts 0.938 -> 0.947, the same labels).
-  return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, part_types);
+  return relabelled(geometry, seg, labels, fit, params, part_types);
 }
 
 // How many more of a union's points (a fraction of them) may have normals off its primitive
@@ -619,14 +643,14 @@ splitSegmentsOnProfiles(const PointGeometry& geometry, Segmentation seg,
 // 0.05 best on Fit4CAD (0.791, 0.1: 0.790, no limit: 0.783, PC113 0.902 -> 0.606 in 6
 // segments).
 constexpr double kJoinNormalMargin = 0.05;
-// The relative joins (and the tangent boundaries) stop where the noise reaches this fraction
+// The relative joins and the tangent boundaries stop where the noise reaches this fraction
 // of the point spacing (the spread normals' regime, D48, begins at 0.4 at the default ratio):
 // on dense noisy clouds the segments of two faces of one primitive touch through stray arcs
 // across the feature between them. capsule_pin at 300,000 points with 0.2 % noise (0.6 of the
 // spacing): 0.713 -> 0.549, its two shank faces joined across the groove; at 30,000 and
 // 100,000 points (0.2 and 0.34 of the spacing) the pass gains (docs/SEGMENTATION.md). The
 // tangent boundaries there led to the same failure (below).
-constexpr double kRelativeJoinsMaxNoiseRatio = 0.4;
+constexpr double kNoisyRepairsMaxNoiseRatio = 0.4;
 
 // The joins once more on noisy clouds, around the profile splits, with the normals read
 // relative to the parts (mergeNeighboursWithRelativeNormals). By then the pieces of a narrow
@@ -648,19 +672,13 @@ joinWithRelativeNormals(const PointGeometry& geometry, Segmentation seg,
                                          kJoinNormalMargin, 3, params.threads) == 0)
     return seg;
   // A segment the joins did not touch keeps its type (a profile split's part was fitted
-  // within the types it was judged as); a joined one is fitted freely.
-  const std::size_t count = labelCount(labels);
-  std::vector<PrimitiveMask> types(count, params.primitives);
-  for (std::size_t l = 0; l < count && l < seg.segments.size(); ++l)
-    if (seg.segments[l].fit.ok())
-      types[l] = maskOf(seg.segments[l].fit.type());
+  // within the types it was judged as); a joined one is fitted freely. The joins keep the
+  // labels of the segments they join into, so no label is new.
+  std::vector<PrimitiveMask> types = ownTypes(seg, params.primitives);
   for (std::size_t p = 0; p < labels.size(); ++p)
-    if (labels[p] != seg.labels[p] && labels[p] < count)
+    if (labels[p] != seg.labels[p] && labels[p] < types.size())
       types[labels[p]] = params.primitives;
-  std::vector<NodeId> nodes = nodesOf(seg);
-  nodes.resize(count, kNoNode);
-  forgetMovedNodes(seg.labels, labels, nodes);
-  return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, types);
+  return relabelled(geometry, seg, labels, fit, params, types);
 }
 
 // Tangent joins' boundaries to the middle of their bands (tangent_boundaries.h), at the
@@ -675,22 +693,12 @@ placeTangentJoins(const PointGeometry& geometry, Segmentation seg, const Segment
 {
   TangentBoundaryOptions options;
   options.noise_level = noise_level;
-  std::vector<std::optional<Primitive>> primitives(seg.segments.size());
-  for (std::size_t s = 0; s < seg.segments.size(); ++s)
-    if (seg.segments[s].fit.ok())
-      primitives[s] = seg.segments[s].fit.primitive;
   std::vector<std::uint32_t> labels = seg.labels;
-  if (placeTangentBoundaries(geometry.data, geometry.graph, primitives, labels, options)
+  if (placeTangentBoundaries(geometry.data, geometry.graph, primitivesOf(seg), labels, options)
           .moved == 0)
     return seg;
-  std::vector<NodeId> nodes = nodesOf(seg);
-  forgetMovedNodes(seg.labels, labels, nodes);
   // The segments keep their types: only their boundaries moved.
-  std::vector<PrimitiveMask> types(seg.segments.size(), params.primitives);
-  for (std::size_t l = 0; l < seg.segments.size(); ++l)
-    if (seg.segments[l].fit.ok())
-      types[l] = maskOf(seg.segments[l].fit.type());
-  return makeSegmentation(geometry.data, labels, fit, 1.0, nodes, params.threads, types);
+  return relabelled(geometry, seg, labels, fit, params, ownTypes(seg, params.primitives));
 }
 
 Segmentation
@@ -734,6 +742,7 @@ segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
   const BoundaryRefinementOptions ro = refinementOptions(params);
   const auto refine = [&]() { refineBoundaries(geometry.data, geometry.graph, labels, ro); };
   const bool joins = params.cut == CutMethod::InlierTest && params.merge_neighbours;
+  const bool noisy = boundaryCutsApply(geometry, params); // the boundary cuts' test
   if (joins && test.noise_level < params.refine_first_max_noise) {
     // Straighten the boundaries first: a segment's neighbour's points on its border (the
     // early merges' legacy) would otherwise fail the union's inlier test.
@@ -752,21 +761,23 @@ segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
   // (stepped_shaft, clean, 100,000 points: 12 segments, 0.943 -> its 10 faces, 1.000). On a
   // noisy cloud the boundary cuts below place them, and joins here measured no better there
   // (docs/SEGMENTATION.md "Joins after Algorithm 2").
-  if (joins && !boundaryCutsApply(geometry, params))
+  if (joins && !noisy)
     mergeExplainedNeighbours(geometry.data, geometry.graph, labels, test, 3, params.threads);
   forgetMovedNodes(cut_labels, labels, cut);
   t.cut += lap(clock);
   Segmentation seg = makeSegmentation(geometry.data, labels, fit, 1.0, cut, params.threads);
   t.fitting += lap(clock);
-  if (params.boundary_smoothing > 0 && boundaryCutsApply(geometry, params)) {
+  if (params.boundary_smoothing > 0 && noisy) {
     seg = smoothSegmentBoundaries(geometry, std::move(seg), fit, params, test.noise_level);
     t.refinement += lap(clock);
   }
-  // Not on dense noisy clouds, as the relative joins below: at 300,000 points (noise 0.6 of the
-  // spacing) rounded_box rose 0.799 -> 0.859, but capsule_pin's two shank faces, one cylinder,
-  // were joined across the groove (0.713 -> 0.506) and eight weak parts fell 0.854 -> 0.832.
-  if (params.tangent_boundaries && boundaryCutsApply(geometry, params) &&
-      cloud_density < kRelativeJoinsMaxNoiseRatio) {
+  // The repairs of noisy clouds below, not where the noise is dense
+  // (kNoisyRepairsMaxNoiseRatio).
+  const bool sparse_noisy = noisy && cloud_density < kNoisyRepairsMaxNoiseRatio;
+  // The tangent boundaries: on dense noisy clouds (300,000 points, noise 0.6 of the spacing)
+  // rounded_box rose 0.799 -> 0.859, but capsule_pin's two shank faces, one cylinder, were
+  // joined across the groove (0.713 -> 0.506) and eight weak parts fell 0.854 -> 0.832.
+  if (params.tangent_boundaries && sparse_noisy) {
     seg = placeTangentJoins(geometry, std::move(seg), fit, params, test.noise_level);
     t.refinement += lap(clock);
   }
@@ -774,14 +785,12 @@ segmentTreeOfCloud(const ClusterTree& tree, const PointGeometry& geometry,
   // within it of one cylinder); on clean clouds the cut separates such faces already.
   // The relative joins before the profile splits as well: a split then sees the whole of a
   // face its pieces hid (capsule_pin at 30,000 points 0.780 -> 0.809).
-  const bool relative_joins = joins && boundaryCutsApply(geometry, params) &&
-                              cloud_density < kRelativeJoinsMaxNoiseRatio;
+  const bool relative_joins = joins && sparse_noisy;
   if (relative_joins) {
     seg = joinWithRelativeNormals(geometry, std::move(seg), fit, params, test);
     t.cut += lap(clock);
   }
-  if (params.cut == CutMethod::InlierTest && params.profile_splits &&
-      boundaryCutsApply(geometry, params)) {
+  if (params.cut == CutMethod::InlierTest && params.profile_splits && noisy) {
     seg = splitSegmentsOnProfiles(geometry, std::move(seg), fit, params, test);
     t.refinement += lap(clock);
   }
