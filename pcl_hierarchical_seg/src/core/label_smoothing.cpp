@@ -85,44 +85,16 @@ smoothLabels(const PointData& data, const NeighbourGraph& graph,
   // input's order.
   const std::vector<std::uint64_t> place = placeKeys(data.positions);
 
-  struct BoundaryPoint
-  {
-    std::uint32_t a, b; // the pair, a < b
-    std::uint64_t place;
-    PointIndex point;
-    bool
-    operator<(const BoundaryPoint& o) const
-    {
-      return std::tie(a, b, place, point) < std::tie(o.a, o.b, o.place, o.point);
-    }
-    bool
-    operator==(const BoundaryPoint& o) const
-    {
-      return a == o.a && b == o.b && point == o.point;
-    }
-  };
-  std::vector<BoundaryPoint> boundary;
+  std::vector<PairBoundaryPoint> boundary;
   std::vector<long> vertex(n, -1); // a point's vertex in the pair's cut graph, or -1
   std::vector<int> hops(n, -1);    // arcs from the pair's boundary, -1: not in the band
   std::vector<PointIndex> variables, band;
   std::vector<double> cost_a, cost_b;
   std::vector<std::uint32_t> chosen, before; // per band point: its fixed label, its label
   for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
-    // The points on each pair's boundary (a point with neighbours of two other labels is on
-    // two boundaries), so that a pair's work is proportional to its boundary, not to the
-    // sizes of its two segments.
-    boundary.clear();
-    for (std::size_t p = 0; p < n; ++p) {
-      const std::uint32_t own = labels[p];
-      if (own == kUnlabelled)
-        continue;
-      for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
-        if (labels[*q] != kUnlabelled && labels[*q] != own)
-          boundary.push_back({ std::min(own, labels[*q]), std::max(own, labels[*q]), place[p],
-                               static_cast<PointIndex>(p) });
-    }
-    std::sort(boundary.begin(), boundary.end());
-    boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
+    // The points on each pair's boundary: a pair's work is proportional to its boundary, not
+    // to the sizes of its two segments.
+    boundary = pairBoundaryPoints(graph, labels, place);
     std::size_t moved = 0;
     for (std::size_t first = 0; first < boundary.size();) {
       const std::uint32_t a = boundary[first].a, b = boundary[first].b;

@@ -7,6 +7,7 @@
 #include <omp.h>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace hps {
 
@@ -117,6 +118,34 @@ labelCount(const std::vector<std::uint32_t>& labels)
     if (l != kUnlabelled)
       count = std::max(count, l + 1);
   return count;
+}
+
+std::vector<PairBoundaryPoint>
+pairBoundaryPoints(const NeighbourGraph& graph, const std::vector<std::uint32_t>& labels,
+                   const std::vector<std::uint64_t>& place)
+{
+  std::vector<PairBoundaryPoint> boundary;
+  for (std::size_t p = 0; p < labels.size(); ++p) {
+    const std::uint32_t own = labels[p];
+    if (own == kUnlabelled)
+      continue;
+    for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
+      if (labels[*q] != kUnlabelled && labels[*q] != own)
+        boundary.push_back({ std::min(own, labels[*q]), std::max(own, labels[*q]), place[p],
+                             static_cast<PointIndex>(p) });
+  }
+  const auto key = [](const PairBoundaryPoint& x) {
+    return std::tie(x.a, x.b, x.place, x.point);
+  };
+  std::sort(
+      boundary.begin(), boundary.end(),
+      [&](const PairBoundaryPoint& x, const PairBoundaryPoint& y) { return key(x) < key(y); });
+  boundary.erase(std::unique(boundary.begin(), boundary.end(),
+                             [&](const PairBoundaryPoint& x, const PairBoundaryPoint& y) {
+                               return key(x) == key(y);
+                             }),
+                 boundary.end());
+  return boundary;
 }
 
 Segmentation

@@ -4,17 +4,23 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <tuple>
 
 namespace hps {
 
 namespace {
 
-/// Graph arcs from the sources to every point of the band (`in_band`), through the band only.
+// A point's part in the pair at hand: in its band, or next to the band outside it (a seed).
+enum Mark : char
+{
+  kOutside = 0,
+  kInBand = 1,
+  kSeed = 2
+};
+
+/// Graph arcs from the sources to every marked point (band or seed), through marked points.
 void
 hopsFrom(const NeighbourGraph& graph, const std::vector<PointIndex>& sources,
-         const std::vector<char>& in_band, std::vector<int>& hops,
-         std::vector<PointIndex>& queue)
+         const std::vector<char>& mark, std::vector<int>& hops, std::vector<PointIndex>& queue)
 {
   queue.clear();
   for (const PointIndex s : sources) {
@@ -24,7 +30,7 @@ hopsFrom(const NeighbourGraph& graph, const std::vector<PointIndex>& sources,
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const PointIndex p = queue[head];
     for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q)
-      if (in_band[*q] && hops[*q] < 0) {
+      if (mark[*q] != kOutside && hops[*q] < 0) {
         hops[*q] = hops[p] + 1;
         queue.push_back(*q);
       }
@@ -52,35 +58,24 @@ placeTangentBoundaries(const PointData& data, const NeighbourGraph& graph,
     if (l < size.size())
       ++size[l];
 
-  // Every pair's boundary points, in place order within a pair: nothing depends on the
-  // input's order.
-  const std::vector<std::uint64_t> place = placeKeys(data.positions);
-  std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint64_t, PointIndex>> boundary;
-  for (std::size_t p = 0; p < n; ++p) {
-    const std::uint32_t own = labels[p];
-    if (own >= evaluators.size() || !evaluators[own])
-      continue;
-    for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q) {
-      const std::uint32_t other = labels[*q];
-      if (other != own && other < evaluators.size() && evaluators[other])
-        boundary.emplace_back(std::min(own, other), std::max(own, other), place[p],
-                              static_cast<PointIndex>(p));
-    }
-  }
-  std::sort(boundary.begin(), boundary.end());
-  boundary.erase(std::unique(boundary.begin(), boundary.end()), boundary.end());
+  const std::vector<PairBoundaryPoint> boundary =
+      pairBoundaryPoints(graph, labels, placeKeys(data.positions));
+  const auto fitted = [&](std::uint32_t l) { return l < evaluators.size() && evaluators[l]; };
 
   const double band = options.band_offset * options.noise_level;
-  std::vector<char> in_band(n, 0), seeded(n, 0);
+  std::vector<char> mark(n, kOutside);
   std::vector<int> hops_a(n, -1), hops_b(n, -1);
   std::vector<PointIndex> zone, seeds_a, seeds_b, queue, edge;
   std::vector<double> angles;
   for (std::size_t first = 0; first < boundary.size();) {
-    const std::uint32_t a = std::get<0>(boundary[first]), b = std::get<1>(boundary[first]);
+    const std::uint32_t a = boundary[first].a, b = boundary[first].b;
     std::size_t last = first;
-    while (last < boundary.size() && std::get<0>(boundary[last]) == a &&
-           std::get<1>(boundary[last]) == b)
+    while (last < boundary.size() && boundary[last].a == a && boundary[last].b == b)
       ++last;
+    if (!fitted(a) || !fitted(b)) {
+      first = last;
+      continue;
+    }
     const PrimitiveEvaluator& pa = *evaluators[a];
     const PrimitiveEvaluator& pb = *evaluators[b];
     const auto inPair = [&](PointIndex q) { return labels[q] == a || labels[q] == b; };
@@ -97,7 +92,7 @@ placeTangentBoundaries(const PointData& data, const NeighbourGraph& graph,
     edge.clear();
     angles.clear();
     for (std::size_t i = first; i < last; ++i) {
-      const PointIndex p = std::get<3>(boundary[i]);
+      const PointIndex p = boundary[i].point;
       if (!inPair(p))
         continue;
       const std::uint32_t other = labels[p] == a ? b : a;
@@ -120,8 +115,8 @@ placeTangentBoundaries(const PointData& data, const NeighbourGraph& graph,
     // where the surfaces lie within `band` of each other.
     zone.clear();
     for (const PointIndex p : edge)
-      if (!in_band[p] && inBandAt(p)) {
-        in_band[p] = 1;
+      if (mark[p] == kOutside && inBandAt(p)) {
+        mark[p] = kInBand;
         zone.push_back(p);
       }
     seeds_a.clear();
@@ -129,13 +124,13 @@ placeTangentBoundaries(const PointData& data, const NeighbourGraph& graph,
     for (std::size_t head = 0; head < zone.size(); ++head) {
       const PointIndex p = zone[head];
       for (const PointIndex* q = graph.begin(p); q != graph.end(p); ++q) {
-        if (in_band[*q] || seeded[*q] || !inPair(*q))
+        if (mark[*q] != kOutside || !inPair(*q))
           continue;
         if (inBandAt(*q)) {
-          in_band[*q] = 1;
+          mark[*q] = kInBand;
           zone.push_back(*q);
         } else {
-          seeded[*q] = 1;
+          mark[*q] = kSeed;
           (labels[*q] == a ? seeds_a : seeds_b).push_back(*q);
         }
       }
@@ -146,14 +141,9 @@ placeTangentBoundaries(const PointData& data, const NeighbourGraph& graph,
                         static_cast<double>(zone.size()) <=
                             options.max_band_fraction * static_cast<double>(smaller);
     if (placed) {
-      // Seeds count as band points for the walk, then each band point takes the side that
-      // reaches it in fewer arcs (a tie keeps its label).
-      for (const PointIndex s : seeds_a)
-        in_band[s] = 1;
-      for (const PointIndex s : seeds_b)
-        in_band[s] = 1;
-      hopsFrom(graph, seeds_a, in_band, hops_a, queue);
-      hopsFrom(graph, seeds_b, in_band, hops_b, queue);
+      // Each band point takes the side that reaches it in fewer arcs (a tie keeps its label).
+      hopsFrom(graph, seeds_a, mark, hops_a, queue);
+      hopsFrom(graph, seeds_b, mark, hops_b, queue);
       ++result.pairs;
       for (const PointIndex p : zone) {
         const int ha = hops_a[p] < 0 ? std::numeric_limits<int>::max() : hops_a[p];
@@ -170,7 +160,7 @@ placeTangentBoundaries(const PointData& data, const NeighbourGraph& graph,
     // The marks cleared for the next pair.
     for (const std::vector<PointIndex>* points : { &zone, &seeds_a, &seeds_b })
       for (const PointIndex p : *points)
-        in_band[p] = seeded[p] = 0, hops_a[p] = hops_b[p] = -1;
+        mark[p] = kOutside, hops_a[p] = hops_b[p] = -1;
   }
   return result;
 }

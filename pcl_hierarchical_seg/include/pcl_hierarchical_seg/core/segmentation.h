@@ -3,6 +3,7 @@
 /// \brief A flat segmentation: per-point labels, and per segment its points and primitive.
 
 #include <pcl_hierarchical_seg/core/cluster_tree.h>
+#include <pcl_hierarchical_seg/core/neighbour_graph.h>
 #include <pcl_hierarchical_seg/core/primitive_selection.h>
 
 #include <cstdint>
@@ -16,6 +17,22 @@ constexpr std::uint32_t kUnlabelled = 0xFFFFFFFFu;
 /// One more than the largest label (kUnlabelled aside): the size of a per-label table.
 std::uint32_t
 labelCount(const std::vector<std::uint32_t>& labels);
+
+/// A point on the boundary between labels a < b: it has a neighbour of the other label.
+struct PairBoundaryPoint
+{
+  std::uint32_t a, b;
+  std::uint64_t place; ///< the point's place key (cluster_statistics.h placeKeys)
+  PointIndex point;
+};
+
+/// The points of U on each pair's boundary, by pair, then by place (so that nothing depends on
+/// the input's order), once each: a point with neighbours of two other labels is on two
+/// boundaries, an unlabelled point on none. A pass over a pair's boundary then costs its
+/// length, not the sizes of its two segments.
+std::vector<PairBoundaryPoint>
+pairBoundaryPoints(const NeighbourGraph& graph, const std::vector<std::uint32_t>& labels,
+                   const std::vector<std::uint64_t>& place);
 
 /// How a segment's primitive is chosen and fitted.
 struct SegmentFitOptions
