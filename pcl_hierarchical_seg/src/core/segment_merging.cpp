@@ -46,14 +46,13 @@ joinNeighbours(const PointData& data, const NeighbourGraph& graph,
 
   const int nthreads = std::max(threads > 0 ? threads : omp_get_max_threads(), 1);
   const std::size_t batch = static_cast<std::size_t>(nthreads);
-  const auto unionOf = [&](std::uint32_t a, std::uint32_t b) {
-    std::vector<PointIndex> both = members[a];
-    both.insert(both.end(), members[b].begin(), members[b].end());
-    return both;
+  const auto sizesOf = [&](std::pair<std::uint32_t, std::uint32_t> key) {
+    return std::make_pair(members[key.first].size(), members[key.second].size());
   };
   std::size_t joins = 0;
   std::vector<std::uint32_t> untried;
   std::vector<char> passed;
+  std::vector<std::vector<PointIndex>> unions(batch); // a batch's candidate unions
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<std::uint32_t> order;
@@ -77,9 +76,6 @@ joinNeighbours(const PointData& data, const NeighbourGraph& graph,
           return x.first > y.first;
         return place[members[x.second].front()] < place[members[y.second].front()];
       });
-      const auto sizesOf = [&](std::pair<std::uint32_t, std::uint32_t> key) {
-        return std::make_pair(members[key.first].size(), members[key.second].size());
-      };
       untried.clear();
       for (const auto& [arcs, b] : ranked) {
         const auto key = std::minmax(a, b);
@@ -93,22 +89,28 @@ joinNeighbours(const PointData& data, const NeighbourGraph& graph,
       // are dropped untried. On the stereo mug scene, whose cut leaves thousands of fragments
       // with several failing candidates each, the joins were half of the time.
       std::uint32_t b = kUnlabelled;
+      std::vector<PointIndex> joined;
       for (std::size_t start = 0; start < untried.size() && b == kUnlabelled; start += batch) {
         const std::size_t end = std::min(untried.size(), start + batch);
         passed.assign(end - start, 0);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads) if (end - start > 1)
-        for (std::size_t i = start; i < end; ++i)
-          passed[i - start] =
-              union_passes(unionOf(a, untried[i]), members[a].size(), a, untried[i]);
+        for (std::size_t i = start; i < end; ++i) {
+          std::vector<PointIndex>& both = unions[i - start];
+          both.assign(members[a].begin(), members[a].end());
+          both.insert(both.end(), members[untried[i]].begin(), members[untried[i]].end());
+          passed[i - start] = union_passes(both, members[a].size(), a, untried[i]);
+        }
         for (std::size_t i = start; i < end && b == kUnlabelled; ++i) {
-          if (passed[i - start])
+          const auto key = std::minmax(a, untried[i]);
+          if (passed[i - start]) {
             b = untried[i];
-          else
-            failed[std::minmax(a, untried[i])] = sizesOf(std::minmax(a, untried[i]));
+            joined = std::move(unions[i - start]);
+          } else {
+            failed[key] = sizesOf(key);
+          }
         }
       }
       if (b != kUnlabelled) {
-        std::vector<PointIndex> joined = unionOf(a, b);
         const std::uint32_t keep = members[a].size() >= members[b].size() ? a : b;
         const std::uint32_t gone = keep == a ? b : a;
         owner[gone] = keep;
