@@ -94,8 +94,12 @@ TEST(TangentBoundaries, ABiasedFitStillPutsTheBoundaryOnTheTangentLine)
   EXPECT_TRUE(r.side_kept);
 }
 
-// Two planes at a right angle: the distances tell a crease's sides apart, and its offset is
-// not free of the noise, so nothing moves, however wrong the boundary.
+// Two planes meeting at a crease: the distances tell its sides apart, and its offset is not
+// free of the noise, so the pair is no tangent join and nothing moves, however wrong the
+// boundary. At a right angle the misplaced points lie outside any band; at 20 degrees the
+// boundary is moved 0.01 (a noise level) past the crease, inside the band (the offset
+// x sin 20 under half a noise level up to x = 0.015), where without the tangency test the
+// pass moves them (checked by admitting any angle: 75 points move).
 TEST(TangentBoundaries, ACreaseIsLeftAlone)
 {
   std::mt19937_64 rng(313);
@@ -112,6 +116,33 @@ TEST(TangentBoundaries, ACreaseIsLeftAlone)
       noiseOf(kSigma));
   EXPECT_EQ(r.moved, 0u);
   EXPECT_EQ(labels, before);
+
+  // z = 0 for x < 0, z = -x tan 20 beyond; labels 0 and 1, 1 starting at x = 0.01.
+  const double slope = std::tan(20 * kPi / 180);
+  const Eigen::Vector3d down = Eigen::Vector3d(slope, 0, 1).normalized();
+  std::normal_distribution<double> noise(0.0, kSigma);
+  hps::PointData shallow;
+  std::vector<std::uint32_t> sides;
+  for (int i = -40; i < 40; ++i)
+    for (int j = 0; j < 60; ++j) {
+      const double x = (i + 0.5) * 0.005, y = j * 0.005;
+      const Eigen::Vector3d n = x < 0 ? Eigen::Vector3d::UnitZ() : down;
+      shallow.positions.push_back(Eigen::Vector3d(x, y, x < 0 ? 0.0 : -x * slope) +
+                                  noise(rng) * n);
+      sides.push_back(x < 0.01 ? 0 : 1);
+    }
+  hps::Plane flat, tilted;
+  flat.normal = Eigen::Vector3d::UnitZ();
+  flat.d = 0;
+  tilted.normal = down;
+  tilted.d = 0;
+  const hps::NeighbourGraph shallow_graph = tenNeighbourGraph(shallow.positions);
+  const std::vector<std::uint32_t> shallow_before = sides;
+  EXPECT_EQ(hps::placeTangentBoundaries(shallow, shallow_graph, { flat, tilted }, sides,
+                                        noiseOf(kSigma))
+                .moved,
+            0u);
+  EXPECT_EQ(sides, shallow_before);
 }
 
 // Two pieces of one plane: every point lies in their band, so neither side has unambiguous
