@@ -22,5 +22,6 @@ add_library(pcl_hierarchical_seg ${HPS_PCL_SOURCES})
 add_library(pcl_hierarchical_seg::pcl_hierarchical_seg ALIAS pcl_hierarchical_seg)
 target_link_libraries(pcl_hierarchical_seg
   PUBLIC hps_core pcl_common pcl_search pcl_kdtree pcl_features pcl_filters pcl_segmentation pcl_io
+    FLANN::FLANN # the k-NN asks its index directly (impl/neighbour_search.hpp)
   PRIVATE OpenMP::OpenMP_CXX Boost::boost nlohmann_json::nlohmann_json yaml-cpp)
 hps_set_warnings(pcl_hierarchical_seg)
