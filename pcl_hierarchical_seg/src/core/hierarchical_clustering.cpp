@@ -4,7 +4,9 @@
 #include <pcl_hierarchical_seg/core/primitive_selection.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <omp.h>
 #include <queue>
 #include <stdexcept>
@@ -65,6 +67,10 @@ struct ArcCost
 struct Scratch
 {
   std::vector<PointIndex> points;
+  /// The curved fit of the union priceLeader priced last (its residual without the normal
+  /// term), for the merge that follows: the node's fit is then not fitted a second time.
+  NodeId fitted_high = 0, fitted_low = 0;
+  PrimitiveFit fitted;
 };
 
 using ArcQueue = std::priority_queue<QueuedArc, std::vector<QueuedArc>, Later>;
@@ -82,19 +88,33 @@ Groups
 superpointGroups(const NeighbourGraph& graph, const std::vector<std::uint32_t>* superpoints)
 {
   // The groups are the connected components of U's arcs inside one superpoint, numbered by
-  // their smallest point (connectedComponents()); without superpoints, single points.
+  // their smallest point (as connectedComponents() numbers them); without superpoints,
+  // single points. A walk on U itself (symmetric), not on a copy of its inside arcs
+  // handed to Boost's depth-first search: 0.33 -> 0.05 s at 1M points, the same groups.
   const std::size_t n = graph.size();
-  NeighbourGraph inside;
-  inside.offsets.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (superpoints)
-      for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
-        if ((*superpoints)[i] == (*superpoints)[*j])
-          inside.targets.push_back(*j);
-    inside.offsets[i + 1] = inside.targets.size();
-  }
   Groups g;
-  const std::size_t count = connectedComponents(inside, g.of);
+  constexpr PointIndex kUnseen = std::numeric_limits<PointIndex>::max();
+  g.of.assign(n, kUnseen);
+  std::vector<PointIndex> frontier;
+  std::size_t count = 0;
+  for (std::size_t start = 0; start < n; ++start) {
+    if (g.of[start] != kUnseen)
+      continue;
+    const PointIndex c = static_cast<PointIndex>(count++);
+    g.of[start] = c;
+    if (!superpoints)
+      continue;
+    frontier.assign(1, static_cast<PointIndex>(start));
+    while (!frontier.empty()) {
+      const PointIndex i = frontier.back();
+      frontier.pop_back();
+      for (const PointIndex* j = graph.begin(i); j != graph.end(i); ++j)
+        if (g.of[*j] == kUnseen && (*superpoints)[*j] == (*superpoints)[i]) {
+          g.of[*j] = c;
+          frontier.push_back(*j);
+        }
+    }
+  }
   g.first.assign(count + 1, 0);
   for (const PointIndex c : g.of)
     ++g.first[c + 1];
@@ -136,6 +156,9 @@ public:
     inner_cost_.assign(nodes, 0);
     adjacency_.resize(nodes);
     alive_.assign(nodes, 0);
+    threads_ = options.threads > 0 ? options.threads : omp_get_max_threads();
+    // Each point's own state only: on every thread (the first writes of ~300 MB at 1M points).
+#pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::size_t i = 0; i < n_; ++i) {
       const double w = data.weights.empty() ? 1.0 : data.weights[i];
       slot_[i] = static_cast<PointIndex>(i);
@@ -153,7 +176,6 @@ public:
         normal_sum_[i] = w * data.normals[i];
       alive_[i] = 1;
     }
-    threads_ = options.threads > 0 ? options.threads : omp_get_max_threads();
     scratch_.resize(static_cast<std::size_t>(threads_));
     floor2_ = options.cost_floor_rms * options.cost_floor_rms;
   }
@@ -380,7 +402,9 @@ private:
   bool
   priceLeader(QueuedArc& arc, ArcQueue& queue, Scratch& scratch)
   {
-    const ArcCost c = evaluate(arc.high, arc.low, arc.tier, scratch);
+    const ArcCost c = evaluate(arc.high, arc.low, arc.tier, scratch, &scratch.fitted);
+    scratch.fitted_high = arc.high;
+    scratch.fitted_low = arc.low;
     arc.cost = std::max(c.cost, 0.0);
     arc.type = c.type;
     arc.has_fit = c.has_fit;
@@ -394,9 +418,14 @@ private:
   }
 
   /// Cost(e) for the union of clusters a and b, joined by an arc of the given tier.
+  /// \param curved_fit if given: the chosen type's fit when it is not the plane (fitted on
+  ///        the union's points or sample, with its plain residual), else Degenerate.
   ArcCost
-  evaluate(NodeId a, NodeId b, std::uint8_t tier, Scratch& scratch) const
+  evaluate(NodeId a, NodeId b, std::uint8_t tier, Scratch& scratch,
+           PrimitiveFit* curved_fit = nullptr) const
   {
+    if (curved_fit)
+      *curved_fit = PrimitiveFit{};
     // The two ends in the order of their anchors, not their ids: sums then run in the same
     // order whatever the input order, so round-off cannot make the tree depend on it.
     if (anchor_[b] < anchor_[a])
@@ -435,10 +464,12 @@ private:
                                       ? union_weight / weightSum(subset)
                                       : 1.0; // a sample stands for the union
       PrimitiveFits fits;                    // types not fitted stay Degenerate
+      std::array<double, kPrimitiveTypeCount> plain_residual{};
       for (int t = 0; t < kPrimitiveTypeCount; ++t) {
         if (!(types & maskOf(static_cast<PrimitiveType>(t))))
           continue;
         PrimitiveFit& f = fits[t] = fitWithResidual(static_cast<PrimitiveType>(t), subset);
+        plain_residual[t] = f.residual;
         if (f.ok() && options_.normal_weight > 0)
           f.residual += options_.normal_weight * weightedNormalResidual(f.primitive, subset);
         // Within the floor the union costs 0 whatever the richer types fit: as for the plane
@@ -448,10 +479,16 @@ private:
       }
       best = lowestResidual(fits);
       best_cost = best >= 0 ? fits[best].residual * weight_scale : 0;
+      if (curved_fit && best >= 0 && best != static_cast<int>(PrimitiveType::Plane)) {
+        *curved_fit = fits[best];
+        curved_fit->residual = plain_residual[best];
+      }
     }
     if (plane_cost >= 0 && (best < 0 || plane_cost <= best_cost)) {
       best = static_cast<int>(PrimitiveType::Plane);
       best_cost = plane_cost;
+      if (curved_fit)
+        *curved_fit = PrimitiveFit{};
     }
     if (best < 0)
       return c; // degenerate everywhere (collinear, coincident): explained by any fit
@@ -570,8 +607,17 @@ private:
                             members_[small].end());
       std::vector<PointIndex>().swap(members_[small]);
     }
-    if (arc.has_fit)
-      record.fit = nodeFit(self, arc.type);
+    if (arc.has_fit) {
+      // The union's sample is the one its cost was priced on (a node's sample changes only by
+      // a merge, which ends it), so a fit priced just now is the node's fit.
+      const PrimitiveFit& priced = scratch.fitted;
+      if (sampled_ && arc.type != PrimitiveType::Plane && priced.ok() &&
+          scratch.fitted_high == arc.high && scratch.fitted_low == arc.low &&
+          priced.type() == arc.type)
+        record.fit = priced;
+      else
+        record.fit = nodeFit(self, arc.type);
+    }
 
     // Adjacency: the union of both lists without the two ends; an arc takes the lower tier of
     // the arcs it replaces. Its lower bound is the larger of the two parent arcs'
