@@ -65,11 +65,13 @@ TEST(NeighbourSearch, MatchesBruteForceOracleOnRandomClouds)
 
 TEST(NeighbourSearch, GridTiesMatchTheOracle)
 {
-  // A float grid: many exactly equal distances, so the tie-break decides the table.
+  // A float grid: many exactly equal distances, so the tie-break decides the table, and rows
+  // whose k-th place ties are searched again alone. 1,152 points: the queries run in blocks
+  // of 512 (impl/neighbour_search.hpp), the last one partial.
   pcl::PointCloud<pcl::PointXYZ> cloud;
   for (int x = 0; x < 12; ++x)
     for (int y = 0; y < 12; ++y)
-      for (int z = 0; z < 3; ++z)
+      for (int z = 0; z < 8; ++z)
         cloud.push_back(pcl::PointXYZ(0.1f * x, 0.1f * y, 0.1f * z));
   pcl::Indices all(cloud.size());
   for (std::size_t i = 0; i < all.size(); ++i)
@@ -82,7 +84,8 @@ TEST(NeighbourSearch, GridTiesMatchTheOracle)
 TEST(NeighbourSearch, UserSearchAndOtherPointTypes)
 {
   pcl::Indices finite;
-  auto cloud = randomCloud<pcl::PointXYZRGBNormal>(500, 9, finite).makeShared();
+  // 1,300 points: several blocks of queries, the last one partial.
+  auto cloud = randomCloud<pcl::PointXYZRGBNormal>(1300, 9, finite).makeShared();
   const hps::KnnTable oracle = hps::bruteForceKnnTable(positionsOf(*cloud, finite), 12);
   // A KdTree over the whole cloud (NaNs skipped by FLANN's adaptor): same table.
   pcl::search::KdTree<pcl::PointXYZRGBNormal>::Ptr tree(
