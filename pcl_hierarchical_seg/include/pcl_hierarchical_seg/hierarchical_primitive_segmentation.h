@@ -21,7 +21,8 @@ namespace pcl {
 
 /// Segments a point cloud into patches of planes, spheres, cylinders, cones and tori.
 ///
-/// The k-NN table comes from setSearchMethod() (default a pcl::search::KdTree), then the core
+/// The k-NN table comes from setSearchMethod() (default: FLANN's kd-tree, as in
+/// pcl::search::KdTree, asked in blocks of queries), then the core
 /// (namespace hps) estimates and orients the normals (unless setInputNormals() gives them),
 /// computes curvatures, builds the cluster tree of Algorithm 1, cuts it (CutMethod), runs
 /// Algorithm 2 and fits each segment's primitive. Computation is in double, in a frame
@@ -92,10 +93,13 @@ public:
   setIndices(std::size_t row_start, std::size_t col_start, std::size_t nb_rows,
              std::size_t nb_cols) override;
   /// The k-NN search; it is bound to the input cloud (setInputCloud with the valid indexed
-  /// points) at each geometry computation, as RegionGrowing does. Default (null): a
-  /// pcl::search::KdTree of the class's own over a copy of those points in Z-order (faster
-  /// than one over the cloud's own order; the same neighbours). Its queries must be safe to
-  /// run concurrently.
+  /// points) at each geometry computation, as RegionGrowing does, and asked one query at a
+  /// time. Default (null): the kd-tree pcl::KdTreeFLANN builds, of the class's own, over a
+  /// copy of those points in Z-order, asked a block of queries a call: the same neighbours
+  /// as a pcl::search::KdTree gives, about 2.5x faster at 1M points (PCL's interface opens
+  /// an OpenMP region a query; DECISIONS D52). Set a search only for another structure
+  /// (an octree, an organized cloud's neighbours). Its queries must be safe to run
+  /// concurrently.
   void
   setSearchMethod(const SearchPtr& search);
   SearchPtr
