@@ -96,7 +96,7 @@ public:
   /// points) at each geometry computation, as RegionGrowing does, and asked one query at a
   /// time. Default (null): the kd-tree pcl::KdTreeFLANN builds, of the class's own, over a
   /// copy of those points in Z-order, asked a block of queries a call: the same neighbours
-  /// as a pcl::search::KdTree gives, about 2.5x faster at 1M points (PCL's interface opens
+  /// as a pcl::search::KdTree gives, over twice as fast at 1M points (PCL's interface opens
   /// an OpenMP region a query; DECISIONS D52). Set a search only for another structure
   /// (an octree, an organized cloud's neighbours). Its queries must be safe to run
   /// concurrently.
