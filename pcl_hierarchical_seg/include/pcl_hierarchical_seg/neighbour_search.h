@@ -29,7 +29,7 @@ namespace hps {
 /// \param search null: a private FLANN index, the one pcl::KdTreeFLANN builds, over a copy of
 ///        the indexed points in Z-order (the queries run in that order too, so their
 ///        candidates lie near them in memory) and asked a block of queries a call (PCL's
-///        interface asks one; the same table, three times faster at 1M points). Otherwise a
+///        interface asks one; the same table, its stage 3.0 -> 1.2 s at 1M points). Otherwise a
 ///        search whose input cloud is already `cloud` (the very object: getInputCloud().get()
 ///        == &cloud), over any indices; results outside `indices` are skipped, and it must
 ///        contain all of them. Its queries must be safe to run concurrently (true of PCL's
