@@ -93,7 +93,7 @@ const QualityCase kCases[] = {
   { "stepped_shaft", Condition::Noisy, belowIssueFloor(0.811), kNoisyType },
   { "flange", Condition::Noisy, belowIssueFloor(0.849), kNoisyType },
   { "knob", Condition::Noisy, kNoisyIou, kNoisyType },
-  { "capsule_pin", Condition::Noisy, belowIssueFloor(0.812), kNoisyType },
+  { "capsule_pin", Condition::Noisy, belowIssueFloor(0.862), kNoisyType },
   { "nozzle", Condition::Noisy, kNoisyIou, kNoisyType },
   { "ball_stud", Condition::Noisy, kNoisyIou, kNoisyType },
   { "cup_socket", Condition::Noisy, kNoisyIou, kNoisyType },

@@ -83,6 +83,17 @@ struct ProfileSplitOptions
   /// fitted the warp (a real scan's background plane came apart into six nearly parallel
   /// planes). Infinite: no bound.
   double max_part_rms = std::numeric_limits<double>::infinity();
+  /// A split whose every part holds at least this fraction of the cloud's points (a face's
+  /// worth, not a sliver along an edge) charges each part beyond the first `face_part_cost`
+  /// of the description length's segment cost instead of a whole one. Under noise three
+  /// narrow faces are described by one torus nearly as well as by three primitives, and the
+  /// two extra segments' cost kept the torus (noisy capsule_pin at 30,000 points: its end
+  /// chamfer and the strips of the faces beside it, 603, 235 and 252 points); slivers are
+  /// charged in full, as splits into them are what the segment cost holds back (noisy
+  /// v_block at 100,000 points lost 0.007 to them with a fixed 100-point threshold).
+  /// docs/SEGMENTATION.md, DECISIONS D53. 0 charges every split's parts at face_part_cost.
+  double face_part_fraction = 1.0 / 300;
+  double face_part_cost = 0.5; ///< in [0, 1]; 1: every part a whole segment cost
 };
 
 /// Splits, in place, every segment of `labels` whose primitive is a cylinder, cone or torus
