@@ -86,3 +86,25 @@ TEST(DescriptionLength, ANoisyFlatSheetStaysWholeAfterFittingItsHalves)
   // Fitted: the residuals (about one noise level a point) are far above the least.
   EXPECT_GT(c.parts, 2 * (o.segment_cost + 0.5 * 4 * std::log(512.0)) + 100);
 }
+
+TEST(DescriptionLength, PartsOfAFacesWorthPayTheirDiscountedSegmentCost)
+{
+  // Fitted parts (a bent sheet's halves) and unfitted ones (a flat sheet's, at their least):
+  // with both halves over face_part_points the second half costs face_part_cost of a segment,
+  // in the DL and in the least alike; one point short of it, the whole price.
+  for (const double bend : { 20 * M_PI / 180, 0.0 }) {
+    const hps::PointData data = bentSheet(40, 40, 0.01, bend, 0.0);
+    const hps::DescriptionLengthOptions full = options(0.0);
+    hps::DescriptionLengthOptions faces = full;
+    faces.face_part_points = 800; // each half holds 800 points
+    faces.face_part_cost = 0.25;
+    hps::DescriptionLengthOptions short_of = faces;
+    short_of.face_part_points = 801;
+    const hps::SplitComparison a = compareHalves(data, full);
+    const hps::SplitComparison b = compareHalves(data, faces);
+    const hps::SplitComparison c = compareHalves(data, short_of);
+    EXPECT_NEAR(a.parts - b.parts, 0.75 * full.segment_cost, 1e-9) << "bend " << bend;
+    EXPECT_EQ(c.parts, a.parts) << "bend " << bend;
+    EXPECT_EQ(b.whole, a.whole);
+  }
+}

@@ -63,17 +63,28 @@ compareAlternatives(const PointData& data, const PointIndex* points, std::size_t
           std::upper_bound(breaks.begin(), breaks.end(), sampled_at[i]) - breaks.begin());
       parts[part].push_back(all[i]);
     }
-    double parts_floor = 0;
+    // Parts of a face's worth each: the extra parts' segment cost discounted (the sizes are
+    // of the points compared, not of the sample).
+    std::size_t smallest = count, from = 0;
+    for (std::size_t i = 0; i <= breaks.size(); ++i) {
+      const std::size_t to = i < breaks.size() ? breaks[i] : count;
+      smallest = std::min(smallest, to - from);
+      from = to;
+    }
+    const double discount = smallest >= options.face_part_points
+                                ? static_cast<double>(breaks.size()) *
+                                      (1.0 - options.face_part_cost) * options.segment_cost
+                                : 0.0;
+    double parts_floor = -discount;
     for (const std::vector<PointIndex>& part : parts)
-      parts_floor +=
-          0.5 * (fewest + 1) *
-              std::log(static_cast<double>(std::max<std::size_t>(part.size(), 2))) +
-          options.segment_cost;
+      parts_floor += 0.5 * (fewest + 1) *
+                         std::log(static_cast<double>(std::max<std::size_t>(part.size(), 2))) +
+                     options.segment_cost;
     if (c.whole <= parts_floor) {
       c.parts = parts_floor;
       continue;
     }
-    double sum = 0;
+    double sum = -discount;
     for (const std::vector<PointIndex>& part : parts) {
       PrimitiveFit f = fitSegment(base.withIndices(part.data(), part.size()), part_fit);
       if (!f.ok()) {

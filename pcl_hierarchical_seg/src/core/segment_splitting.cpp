@@ -365,6 +365,9 @@ bestProfileSplit(const PointData& data, const std::vector<PointIndex>& points,
   part_types = h.part_types;
   DescriptionLengthOptions judge = mdl;
   judge.part_primitives = h.part_types;
+  judge.face_part_points = static_cast<std::size_t>(
+      std::ceil(options.face_part_fraction * static_cast<double>(data.size())));
+  judge.face_part_cost = options.face_part_cost;
   // Two pieces or three, whichever saves more nats (the whole and every alternative's parts
   // are fitted on one sample of the profile's order).
   std::vector<std::vector<std::size_t>> alternatives;
@@ -379,22 +382,9 @@ bestProfileSplit(const PointData& data, const std::vector<PointIndex>& points,
       compareAlternatives(data, ordered.data(), ordered.size(), alternatives, judge);
   std::vector<std::size_t> best;
   double best_saving = 0;
-  const double face_points = options.face_part_fraction * static_cast<double>(data.size());
   for (std::size_t a = 0; a < alternatives.size(); ++a) {
     const SplitComparison& c = compared[a];
-    double saving = c.whole - c.parts;
-    // Every part a face's worth of the cloud: each part beyond the first costs
-    // face_part_cost of a segment instead of a whole one (the description length charges
-    // segment_cost once a segment, so the parts' saving rises by that much a part).
-    std::size_t smallest = ordered.size(), from = 0;
-    for (std::size_t k = 0; k <= alternatives[a].size(); ++k) {
-      const std::size_t to = k < alternatives[a].size() ? alternatives[a][k] : ordered.size();
-      smallest = std::min(smallest, to - from);
-      from = to;
-    }
-    if (static_cast<double>(smallest) >= face_points)
-      saving += static_cast<double>(alternatives[a].size()) * (1.0 - options.face_part_cost) *
-                mdl.segment_cost;
+    const double saving = c.whole - c.parts;
     if (saving > best_saving &&
         partsAreFaces(data, ordered, alternatives[a], c, options.max_part_rms)) {
       best_saving = saving;

@@ -14,6 +14,7 @@
 
 #include <pcl_hierarchical_seg/core/segmentation.h>
 
+#include <limits>
 #include <vector>
 
 namespace hps {
@@ -32,6 +33,12 @@ struct DescriptionLengthOptions
   /// claims a particular kind of pair (two faces of a profile's straight pieces) is judged
   /// with only those kinds.
   PrimitiveMask part_primitives = kAllPrimitives;
+  /// A split whose every part holds at least this many of the points compared charges each
+  /// part beyond the first `face_part_cost` of segment_cost instead of a whole one, in the
+  /// parts' DL and in the floor below which they are not fitted (the profile splits' parts
+  /// of a face's worth, segment_splitting.h). The default: never.
+  std::size_t face_part_points = std::numeric_limits<std::size_t>::max();
+  double face_part_cost = 1.0;
 };
 
 /// DL of `count` points of total weight `weight` with residual `residual` by a `type`.

@@ -91,6 +91,8 @@ struct ProfileSplitOptions
   /// chamfer and the strips of the faces beside it, 603, 235 and 252 points); slivers are
   /// charged in full, as splits into them are what the segment cost holds back (noisy
   /// v_block at 100,000 points lost 0.007 to them with a fixed 100-point threshold).
+  /// Passed to the description length (DescriptionLengthOptions::face_part_points), which
+  /// charges it in the parts' DL and in the floor below which it does not fit them.
   /// docs/SEGMENTATION.md, DECISIONS D53. 0 charges every split's parts at face_part_cost.
   double face_part_fraction = 1.0 / 300;
   double face_part_cost = 0.5; ///< in [0, 1]; 1: every part a whole segment cost
