@@ -611,9 +611,9 @@ private:
       // The union's sample is the one its cost was priced on (a node's sample changes only by
       // a merge, which ends it), so a fit priced just now is the node's fit.
       const PrimitiveFit& priced = scratch.fitted;
-      if (sampled_ && arc.type != PrimitiveType::Plane && priced.ok() &&
-          scratch.fitted_high == arc.high && scratch.fitted_low == arc.low &&
-          priced.type() == arc.type)
+      // (priced holds curved fits only, so a matching type is never the plane.)
+      if (sampled_ && priced.ok() && priced.type() == arc.type &&
+          scratch.fitted_high == arc.high && scratch.fitted_low == arc.low)
         record.fit = priced;
       else
         record.fit = nodeFit(self, arc.type);

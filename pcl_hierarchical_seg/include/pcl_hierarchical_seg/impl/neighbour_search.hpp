@@ -103,10 +103,10 @@ template <class Nearest>
 auto
 queryByQuery(const Nearest& nearest)
 {
+  // No distances: finishKnnRow measures the candidates again in double.
   return [&nearest](std::size_t first, std::size_t count, std::size_t m, pcl::Indices& found,
-                    std::vector<float>& d2) {
+                    std::vector<float>& /* d2 */) {
     found.assign(count * m, -1);
-    d2.resize(count * m);
     pcl::Indices one;
     std::vector<float> one_d2;
     for (std::size_t c = first; c < first + count; ++c) {
